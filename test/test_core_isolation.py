@@ -1,0 +1,37 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""The core and the demo gait never import rclpy."""
+
+import subprocess
+import sys
+
+from conftest import PACKAGE_DIR
+
+BLOCK_RCLPY = '''
+import sys
+class Block:
+    def find_spec(self, name, path=None, target=None):
+        if name == "rclpy" or name.startswith("rclpy."):
+            raise ImportError("rclpy is blocked in this test")
+sys.meta_path.insert(0, Block())
+import wbk_ros.core, wbk_ros.stepping_gait
+from wbk_ros.core import RobotModel, RobotState, WholeBodyKinematics
+model = RobotModel.from_file("config/demo_humanoid.urdf")
+WholeBodyKinematics(model).update(RobotState(model).q)
+assert not any(m.startswith("rclpy") for m in sys.modules)
+print("core ok")
+'''
+
+
+def test_core_imports_and_runs_without_rclpy():
+    result = subprocess.run([sys.executable, '-c', BLOCK_RCLPY], cwd=PACKAGE_DIR,
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == 'core ok'
+
+
+def test_the_block_really_blocks():
+    result = subprocess.run([sys.executable, '-c', BLOCK_RCLPY.replace(
+        'import wbk_ros.core,', 'import rclpy, wbk_ros.core,')], cwd=PACKAGE_DIR,
+        capture_output=True, text=True, timeout=60)
+    assert result.returncode != 0 and 'blocked' in result.stderr

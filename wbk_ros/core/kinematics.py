@@ -1,0 +1,166 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""Whole-body kinematics of a state: link poses, frame and contact Jacobians, residuals, CoM."""
+
+from typing import Optional, Sequence
+
+import numpy as np
+import pinocchio as pin
+
+from wbk_ros.core.errors import FrameError, StaleKinematicsError, VelocityUnknownError
+from wbk_ros.core.model import RobotModel
+from wbk_ros.core.reference_frames import (
+    ContactModel,
+    parse_contact_model,
+    parse_reference_frame,
+)
+
+
+class WholeBodyKinematics:
+    """Runs the Pinocchio work once per state and holds the buffers its results are read from.
+
+    Per update: forward kinematics with velocities, all frame placements, all joint Jacobians,
+    the stacked contact Jacobian `J_c`, the residual `J_c v` and the center of mass.
+    """
+
+    def __init__(self, model: RobotModel, links: Optional[Sequence[str]] = None,
+                 contact_frames: Sequence[str] = (), contact_model: 'str | ContactModel' = 'point',
+                 reference_frame: 'str | pin.ReferenceFrame' = 'LOCAL_WORLD_ALIGNED'):
+        self.model = model
+        self.data = model.pin_model.createData()
+        self.link_names = tuple(links) if links else model.link_names
+        self.contact_frames = tuple(contact_frames)
+        self.contact_model = parse_contact_model(contact_model)
+        self.reference_frame = parse_reference_frame(reference_frame)
+        self._link_ids = [_frame_id(model, name, 'link') for name in self.link_names]
+        self._contact_ids = [_frame_id(model, name, 'contact frame') for name in self.contact_frames]
+        rows = self.contact_model.rows
+        # Hot path: placements are read through references cached once (data.oMf never
+        # reallocates), into buffers allocated once.
+        self._placements = [self.data.oMf[i] for i in self._link_ids]
+        self._poses = np.zeros((len(self._link_ids), 7))
+        self._contact_jacobian = np.zeros((rows * len(self._contact_ids), model.nv))
+        self._contact_residual = np.zeros(rows * len(self._contact_ids))
+        self._contact_velocities = np.zeros((len(self._contact_ids), 6))
+        self._com = np.zeros(3)
+        self._com_velocity = np.zeros(3)
+        self._generation = 0
+
+    @property
+    def contact_rows(self) -> int:
+        """Constraint rows per contact frame (3 for point, 6 for surface contacts)."""
+        return self.contact_model.rows
+
+    def update(self, q: np.ndarray, v: Optional[np.ndarray] = None) -> 'Kinematics':
+        """Compute the kinematics of configuration q and, if given, velocity v."""
+        model, data = self.model.pin_model, self.data
+        if v is None:
+            pin.forwardKinematics(model, data, q)
+        else:
+            pin.forwardKinematics(model, data, q, v)
+        pin.updateFramePlacements(model, data)
+        pin.computeJointJacobians(model, data)
+        level = pin.KinematicLevel.POSITION if v is None else pin.KinematicLevel.VELOCITY
+        self._com[:] = pin.centerOfMass(model, data, level, False)
+        if v is not None:
+            self._com_velocity[:] = data.vcom[0]
+        self._read_poses()
+        self._read_contacts(v is not None)
+        self._generation += 1
+        return Kinematics(self, self._generation, v is not None)
+
+    def _read_poses(self) -> None:
+        poses = self._poses
+        for row, placement in enumerate(self._placements):
+            poses[row] = pin.SE3ToXYZQUATtuple(placement)
+
+    def _read_contacts(self, with_velocity: bool) -> None:
+        model, data, rows, frame = self.model.pin_model, self.data, self.contact_rows, \
+            self.reference_frame
+        for k, frame_id in enumerate(self._contact_ids):
+            block = slice(rows * k, rows * (k + 1))
+            self._contact_jacobian[block] = pin.getFrameJacobian(model, data, frame_id, frame)[:rows]
+            if with_velocity:
+                velocity = pin.getFrameVelocity(model, data, frame_id, frame).vector
+                self._contact_velocities[k] = velocity
+                self._contact_residual[block] = velocity[:rows]
+
+
+class Kinematics:
+    """Kinematics that are up to date for one state; valid until the next update.
+
+    Arrays returned are read-only views of numpy buffers the next update overwrites: copy to
+    keep. They never point into Pinocchio's memory, so they stay valid after their owner is gone.
+    """
+
+    def __init__(self, owner: WholeBodyKinematics, generation: int, has_velocity: bool):
+        self._owner = owner
+        self._generation = generation
+        self.has_velocity = has_velocity
+        """Velocity results (residuals, CoM velocity) exist only when v was given."""
+
+    def _check(self) -> WholeBodyKinematics:
+        if self._owner._generation != self._generation:
+            raise StaleKinematicsError('kinematics were overwritten by a later update')
+        return self._owner
+
+    def _require_velocity(self, what: str) -> None:
+        if not self.has_velocity:
+            raise VelocityUnknownError(f'{what} needs velocities; this state has none')
+
+    def link_poses(self) -> np.ndarray:
+        """(N, 7) world poses [x y z qx qy qz qw] of the selected links, in link_names order."""
+        return _read_only(self._check()._poses)
+
+    def frame_placement(self, name: str) -> pin.SE3:
+        """World placement `world_M_frame` of any frame (a copy)."""
+        owner = self._check()
+        return pin.SE3(owner.data.oMf[_frame_id(owner.model, name, 'frame')])
+
+    def frame_jacobian(self, name: str,
+                       reference_frame: 'str | pin.ReferenceFrame' = 'LOCAL_WORLD_ALIGNED'
+                       ) -> np.ndarray:
+        """6 x nv Jacobian of a frame's twist [linear; angular] in the given reference frame."""
+        owner = self._check()
+        return pin.getFrameJacobian(
+            owner.model.pin_model, owner.data, _frame_id(owner.model, name, 'frame'),
+            parse_reference_frame(reference_frame))
+
+    def contact_jacobian(self) -> np.ndarray:
+        """Stacked contact Jacobian J_c: rows-per-contact x nv blocks in contact_frames order."""
+        return _read_only(self._check()._contact_jacobian)
+
+    def contact_residual(self) -> np.ndarray:
+        """Stacked J_c v: each contact frame's velocity, zero under rigid contact."""
+        owner = self._check()
+        self._require_velocity('contact residual')
+        return _read_only(owner._contact_residual)
+
+    def contact_velocities(self) -> np.ndarray:
+        """(n_contacts, 6) twists [linear; angular] of the contact frames in reference_frame."""
+        owner = self._check()
+        self._require_velocity('contact velocity')
+        return _read_only(owner._contact_velocities)
+
+    def com(self) -> np.ndarray:
+        """Center of mass position [m] in the world frame."""
+        return _read_only(self._check()._com)
+
+    def com_velocity(self) -> np.ndarray:
+        """Center of mass velocity [m/s] in the world frame."""
+        owner = self._check()
+        self._require_velocity('CoM velocity')
+        return _read_only(owner._com_velocity)
+
+
+def _frame_id(model: RobotModel, name: str, role: str) -> int:
+    try:
+        return model.frame_id(name)
+    except FrameError:
+        raise FrameError(f'{role} "{name}" not found in robot model "{model.name}"') from None
+
+
+def _read_only(array: np.ndarray) -> np.ndarray:
+    view = array.view()
+    view.flags.writeable = False
+    return view

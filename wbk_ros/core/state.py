@@ -1,0 +1,196 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""The held robot state (q, v), assembled by name from base odometry and joint messages."""
+
+from dataclasses import dataclass
+from typing import Optional, Sequence
+
+import numpy as np
+import pinocchio as pin
+
+from wbk_ros.core.errors import (
+    ConfigError,
+    LengthMismatchError,
+    NonFiniteError,
+    NonUnitQuaternionError,
+    ZeroQuaternionError,
+)
+from wbk_ros.core.model import JointKind, RobotModel
+
+QUATERNION_NORM_TOLERANCE = 1e-3
+"""A quaternion with |norm - 1| below this is normalized; above it is refused."""
+ZERO_NORM = 1e-6
+MAX_CACHED_LAYOUTS = 32
+"""Distinct name lists remembered; real publishers send one or a few."""
+
+
+@dataclass(frozen=True)
+class JointUpdate:
+    """What one joint message did: the names it carried that the model does not drive."""
+
+    unknown: tuple
+    """Names that are not joints of the model (ignored)."""
+    mimic: tuple
+    """Names of mimic joints (ignored: they follow their leader)."""
+
+
+@dataclass(frozen=True)
+class _NameLayout:
+    """Precomputed index maps from one message name list into q, v and the known-flags."""
+
+    size: int
+    msg_scalar: np.ndarray
+    q_scalar: np.ndarray
+    msg_unbounded: np.ndarray
+    q_cos: np.ndarray
+    msg_all: np.ndarray
+    v_all: np.ndarray
+    slots: np.ndarray
+    update: JointUpdate
+
+
+class RobotState:
+    """Configuration q and velocity v of a model, updated from partial inputs by name.
+
+    q[0:7]: base position [m] in the world and unit quaternion [qx, qy, qz, qw];
+    v[0:6]: base linear [m/s] and angular [rad/s] velocity expressed in the base (root) frame,
+    the nav_msgs/Odometry twist convention. Joint entries follow Pinocchio's layout.
+    """
+
+    def __init__(self, model: RobotModel, base_frame: Optional[str] = None):
+        self.model = model
+        self.q = pin.neutral(model.pin_model)
+        self.v = np.zeros(model.nv)
+        self._slot_names = model.joint_names
+        self._slot_index = {name: i for i, name in enumerate(self._slot_names)}
+        self._position_known = np.zeros(len(self._slot_names), dtype=bool)
+        self._velocity_known = np.zeros(len(self._slot_names), dtype=bool)
+        self._mimic = frozenset(model.mimic_joint_names)
+        self._layouts: dict = {}
+        self.base_known = not model.floating_base
+        self._set_base_frame(base_frame or model.root_link)
+
+    def _set_base_frame(self, base_frame: str) -> None:
+        self.base_frame = base_frame
+        root_M_base = self.model.root_from_frame(base_frame)
+        self._base_is_root = root_M_base.isIdentity()
+        self._base_M_root = root_M_base.inverse()
+        self._base_twist_to_root = root_M_base.action.copy()
+
+    @property
+    def missing_joints(self) -> tuple:
+        """Movable joints whose position has not arrived yet."""
+        return tuple(n for n, known in zip(self._slot_names, self._position_known) if not known)
+
+    @property
+    def joints_complete(self) -> bool:
+        """Every movable joint's position has arrived."""
+        return bool(self._position_known.all())
+
+    @property
+    def has_velocity(self) -> bool:
+        """The latest input of every joint carried a velocity (and the base twist is known)."""
+        return self.base_known and bool(self._velocity_known.all())
+
+    def set_base(self, position: Sequence[float], orientation: Sequence[float],
+                 linear: Sequence[float], angular: Sequence[float]) -> None:
+        """Set the base from odometry: pose of `base_frame` in the world, twist in `base_frame`.
+
+        position [m], orientation [qx, qy, qz, qw], linear [m/s] and angular [rad/s] velocity
+        expressed in `base_frame`, as nav_msgs/Odometry carries them.
+        """
+        if not self.model.floating_base:
+            raise ConfigError(f'model "{self.model.name}" has a fixed base; it takes no odometry')
+        pose = np.array([*position, *orientation], dtype=float)
+        twist = np.array([*linear, *angular], dtype=float)
+        if pose.shape != (7,) or twist.shape != (6,):
+            raise LengthMismatchError('base pose needs 3 + 4 values and twist 3 + 3')
+        if not (np.isfinite(pose).all() and np.isfinite(twist).all()):
+            raise NonFiniteError('base pose or twist contains NaN or Inf')
+        pose[3:7] = _unit_quaternion(pose[3:7])
+        if self._base_is_root:
+            self.q[0:7] = pose
+            self.v[0:6] = twist
+        else:
+            world_M_root = pin.XYZQUATToSE3(pose) * self._base_M_root
+            self.q[0:7] = pin.SE3ToXYZQUAT(world_M_root)
+            self.v[0:6] = self._base_twist_to_root @ twist
+        self.base_known = True
+
+    def set_joints(self, names: Sequence[str], positions: Sequence[float] = (),
+                   velocities: Sequence[float] = ()) -> JointUpdate:
+        """Merge joint positions [rad or m] and velocities by name; empty arrays are absent.
+
+        Continuous joints enter q as (cos, sin); mimic joints are ignored (they follow their
+        leader). The whole message is refused, changing nothing, if any array is malformed.
+        """
+        layout = self._layout(names)
+        pos = _values(positions, layout.size, 'position')
+        vel = _values(velocities, layout.size, 'velocity')
+        if pos is not None:
+            self.q[layout.q_scalar] = pos[layout.msg_scalar]
+            angles = pos[layout.msg_unbounded]
+            self.q[layout.q_cos] = np.cos(angles)
+            self.q[layout.q_cos + 1] = np.sin(angles)
+            self._position_known[layout.slots] = True
+        if vel is not None:
+            self.v[layout.v_all] = vel[layout.msg_all]
+        self._velocity_known[layout.slots] = vel is not None
+        return layout.update
+
+    def _layout(self, names: Sequence[str]) -> _NameLayout:
+        key = tuple(names)
+        layout = self._layouts.get(key)
+        if layout is None:
+            if len(self._layouts) >= MAX_CACHED_LAYOUTS:
+                self._layouts.clear()
+            layout = self._layouts[key] = self._build_layout(key)
+        return layout
+
+    def _build_layout(self, names: tuple) -> _NameLayout:
+        slots = self.model.joint_slots
+        msg_scalar, q_scalar, msg_unbounded, q_cos, msg_all, v_all, slot_ids = ([] for _ in range(7))
+        unknown, mimic = [], []
+        for i, name in enumerate(names):
+            slot = slots.get(name)
+            if slot is None:
+                (mimic if name in self._mimic else unknown).append(name)
+                continue
+            if slot.kind is JointKind.SCALAR:
+                msg_scalar.append(i)
+                q_scalar.append(slot.idx_q)
+            else:
+                msg_unbounded.append(i)
+                q_cos.append(slot.idx_q)
+            msg_all.append(i)
+            v_all.append(slot.idx_v)
+            slot_ids.append(self._slot_index[name])
+
+        def index(values: list) -> np.ndarray:
+            return np.array(values, dtype=np.intp)
+
+        return _NameLayout(
+            len(names), index(msg_scalar), index(q_scalar), index(msg_unbounded), index(q_cos),
+            index(msg_all), index(v_all), index(slot_ids), JointUpdate(tuple(unknown), tuple(mimic)))
+
+
+def _values(values: Sequence[float], size: int, what: str) -> Optional[np.ndarray]:
+    """Message array as floats, None if absent; refuses wrong lengths and NaN/Inf."""
+    if len(values) == 0:
+        return None
+    array = np.asarray(values, dtype=float)
+    if array.shape != (size,):
+        raise LengthMismatchError(f'{len(values)} {what} values for {size} joint names')
+    if not np.isfinite(array).all():
+        raise NonFiniteError(f'joint {what} contains NaN or Inf')
+    return array
+
+
+def _unit_quaternion(quaternion: np.ndarray) -> np.ndarray:
+    """The quaternion normalized, if it is within tolerance of unit norm."""
+    norm = float(np.linalg.norm(quaternion))
+    if norm < ZERO_NORM:
+        raise ZeroQuaternionError('orientation quaternion has zero norm')
+    if abs(norm - 1.0) >= QUATERNION_NORM_TOLERANCE:
+        raise NonUnitQuaternionError(f'orientation quaternion has norm {norm:.6g}, not 1')
+    return quaternion / norm

@@ -1,0 +1,119 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""Stepping in place for the demo humanoid, kinematically consistent with a planted stance foot.
+
+Joint motion is scripted; the base follows from the stance sole: its pose from the sole's fixed
+world pose and the leg's forward kinematics, its twist from J_c v = 0 solved for the base block.
+"""
+
+from dataclasses import dataclass
+import math
+
+import numpy as np
+import pinocchio as pin
+
+from wbk_ros.core import RobotModel
+
+STEP_PERIOD = 0.8
+"""Seconds per step; the stance foot alternates every step."""
+SWING_LIFT = 0.35
+"""Extra hip/knee flexion [rad] of the swing leg at mid-step."""
+STANCE_DIP = 0.08
+"""Extra hip/knee flexion [rad] of the stance leg at mid-step (the base bobs)."""
+SWAY = 0.06
+"""Hip and ankle roll [rad] at mid-step towards the stance side."""
+NOMINAL_PITCH = (-0.3, 0.6, -0.3)
+"""Hip pitch, knee, ankle pitch [rad] of a leg at rest."""
+HEAD_RATE = 0.5
+"""Head yaw rate [rad/s]; the head is on a continuous joint and turns without end."""
+
+
+@dataclass(frozen=True)
+class GaitSample:
+    """One instant of the motion: what JointState and Odometry carry."""
+
+    joint_positions: np.ndarray
+    joint_velocities: np.ndarray
+    base_pose: np.ndarray
+    """Pose of base_link in the world: [x y z qx qy qz qw]."""
+    base_twist: np.ndarray
+    """Twist of base_link expressed in base_link: [vx vy vz wx wy wz]."""
+    stance: str
+    """Side of the planted foot: 'l' or 'r'."""
+
+
+class SteppingGait:
+    """Stepping in place: `sample(t)` gives joints and a base consistent with the stance sole."""
+
+    def __init__(self, model: RobotModel):
+        self.model = model
+        self.joint_names = model.joint_names
+        self._data = model.pin_model.createData()
+        self._index = {name: i for i, name in enumerate(self.joint_names)}
+        self._sole_ids = {side: model.frame_id(f'{side}_sole') for side in 'lr'}
+        q_rest, _ = self._joints(0.0)
+        base_M_soles = self._base_M_soles(q_rest)
+        # Base above the origin, soles flat on the ground (z = 0).
+        height = -base_M_soles['l'].translation[2]
+        world_M_base = pin.SE3(np.eye(3), np.array([0.0, 0.0, height]))
+        self._world_M_sole = {side: world_M_base * base_M_soles[side] for side in 'lr'}
+
+    def sample(self, t: float) -> GaitSample:
+        """Joint and base state at time t [s]."""
+        stance = 'l' if int(t // STEP_PERIOD) % 2 == 0 else 'r'
+        joint_q, joint_v = self._joints(t)
+        base_M_sole = self._base_M_soles(joint_q)[stance]
+        world_M_base = self._world_M_sole[stance] * base_M_sole.inverse()
+        q = np.concatenate([pin.SE3ToXYZQUAT(world_M_base), self._to_q(joint_q)])
+        model, data, sole = self.model.pin_model, self._data, self._sole_ids[stance]
+        jacobian = pin.computeFrameJacobian(model, data, q, sole, pin.ReferenceFrame.LOCAL)
+        base_twist = -np.linalg.solve(jacobian[:, :6], jacobian[:, 6:] @ joint_v)
+        return GaitSample(joint_q, joint_v, q[:7].copy(), base_twist, stance)
+
+    def _joints(self, t: float) -> tuple:
+        """Joint positions and velocities by the scripted pattern, in joint_names order."""
+        position = np.zeros(len(self.joint_names))
+        velocity = np.zeros(len(self.joint_names))
+        step = int(t // STEP_PERIOD)
+        s = (t % STEP_PERIOD) / STEP_PERIOD
+        bump, bump_rate = math.sin(math.pi * s) ** 2, math.pi * math.sin(2 * math.pi * s) / STEP_PERIOD
+        stance = 'l' if step % 2 == 0 else 'r'
+        sway_sign = 1.0 if stance == 'l' else -1.0
+
+        def put(name: str, value: float, rate: float) -> None:
+            position[self._index[name]] = value
+            velocity[self._index[name]] = rate
+
+        for side in 'lr':
+            flex = SWING_LIFT if side != stance else STANCE_DIP
+            hip, knee, ankle = NOMINAL_PITCH
+            put(f'{side}_hip_pitch', hip - flex * bump, -flex * bump_rate)
+            put(f'{side}_knee', knee + 2 * flex * bump, 2 * flex * bump_rate)
+            put(f'{side}_ankle_pitch', ankle - flex * bump, -flex * bump_rate)
+            put(f'{side}_hip_roll', sway_sign * SWAY * bump, sway_sign * SWAY * bump_rate)
+            put(f'{side}_ankle_roll', -sway_sign * SWAY * bump, -sway_sign * SWAY * bump_rate)
+        phase = 2 * math.pi * t / (2 * STEP_PERIOD)
+        rate = 2 * math.pi / (2 * STEP_PERIOD)
+        put('l_shoulder_pitch', 0.3 * math.sin(phase), 0.3 * rate * math.cos(phase))
+        put('r_shoulder_pitch', -0.3 * math.sin(phase), -0.3 * rate * math.cos(phase))
+        put('l_elbow', -0.4, 0.0)
+        put('r_elbow', -0.4, 0.0)
+        put('torso_yaw', 0.1 * math.sin(phase), 0.1 * rate * math.cos(phase))
+        put('head_yaw', math.remainder(HEAD_RATE * t, 2 * math.pi), HEAD_RATE)
+        return position, velocity
+
+    def _to_q(self, joint_positions: np.ndarray) -> np.ndarray:
+        """Joint part of Pinocchio's q (continuous joints as cos, sin)."""
+        q = pin.neutral(self.model.pin_model)
+        for name, value in zip(self.joint_names, joint_positions):
+            slot = self.model.joint_slots[name]
+            if slot.kind.value == 2:
+                q[slot.idx_q:slot.idx_q + 2] = (math.cos(value), math.sin(value))
+            else:
+                q[slot.idx_q] = value
+        return q[7:]
+
+    def _base_M_soles(self, joint_positions: np.ndarray) -> dict:
+        q = np.concatenate([[0, 0, 0, 0, 0, 0, 1], self._to_q(joint_positions)])
+        pin.framesForwardKinematics(self.model.pin_model, self._data, q)
+        return {side: pin.SE3(self._data.oMf[i]) for side, i in self._sole_ids.items()}
