@@ -1,0 +1,18 @@
+# Default parameters of wbk_node (node name "wbk"):
+#   wbk_node --ros-args --params-file config/wbk.yaml
+wbk:
+  ros__parameters:
+    robot_description: ""
+    urdf_path: ""
+    floating_base: true
+    base_frame: ""
+    world_frame: ""
+    links: []
+    contact_frames: []
+    contact_model: point
+    reference_frame: LOCAL_WORLD_ALIGNED
+    publish_rate: 0.0
+    odom_timeout: 0.1
+    slip_threshold: 0.05
+    publish_jacobians: false
+    require_all_joints: true

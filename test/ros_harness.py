@@ -1,0 +1,102 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""In-process ROS test harness: a wbk node, a tester node, and an executor spun on demand."""
+
+import time
+
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PoseArray
+from nav_msgs.msg import Odometry
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray, String
+
+from wbk_ros.node import WbkNode
+
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+class Harness:
+    """Publishes inputs to a WbkNode and collects what it publishes."""
+
+    def __init__(self, parameters: dict, executor_class=SingleThreadedExecutor):
+        self.context = Context()
+        rclpy.init(context=self.context)
+        self.node = WbkNode(context=self.context, parameter_overrides=[
+            Parameter(name, value=value) for name, value in parameters.items()])
+        self.tester = rclpy.create_node('tester', context=self.context)
+        self.executor = executor_class(context=self.context)
+        self.executor.add_node(self.node)
+        self.executor.add_node(self.tester)
+        self.received = {'poses': [], 'residual': [], 'names': [], 'diagnostics': []}
+        t = self.tester
+        self.pub_joints = t.create_publisher(JointState, 'joint_states', 10)
+        self.pub_joints_b = None
+        self.pub_odom = t.create_publisher(Odometry, 'odom', 10)
+        self.pub_description = t.create_publisher(String, 'robot_description', LATCHED)
+        t.create_subscription(PoseArray, 'wbk/link_poses', self.received['poses'].append, 100)
+        t.create_subscription(Float64MultiArray, 'wbk/contact_residual',
+                              self.received['residual'].append, 100)
+        t.create_subscription(String, 'wbk/link_names', self.received['names'].append, LATCHED)
+        t.create_subscription(DiagnosticArray, '/diagnostics',
+                              self.received['diagnostics'].append, 10)
+
+    def subscribe(self, msg_type, topic: str, qos=100) -> list:
+        inbox = []
+        self.tester.create_subscription(msg_type, topic, inbox.append, qos)
+        return inbox
+
+    def spin_until(self, predicate, timeout: float = 5.0) -> bool:
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if predicate():
+                return True
+            self.executor.spin_once(timeout_sec=0.01)
+        return predicate()
+
+    def spin_for(self, seconds: float) -> None:
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            self.executor.spin_once(timeout_sec=0.01)
+
+    def connected(self, timeout: float = 5.0) -> bool:
+        """Wait until the node's subscriptions see the tester's publishers."""
+        return self.spin_until(lambda: self.pub_joints.get_subscription_count() > 0
+                               and self.pub_odom.get_subscription_count() > 0, timeout)
+
+    def send(self, odom=None, joints=None, expect_poses: bool = True, timeout: float = 5.0):
+        """Publish odometry (waiting for it to land), then a joint state; returns new poses."""
+        if odom is not None:
+            before = self.node.health.odometry.total
+            self.pub_odom.publish(odom)
+            assert self.spin_until(lambda: self.node.health.odometry.total > before, timeout)
+        if joints is None:
+            return None
+        count = len(self.received['poses'])
+        before = self.node.health.joint_states.total
+        self.pub_joints.publish(joints)
+        assert self.spin_until(lambda: self.node.health.joint_states.total > before, timeout)
+        if expect_poses:
+            assert self.spin_until(lambda: len(self.received['poses']) > count, timeout)
+            return self.received['poses'][-1]
+        return None
+
+    def diagnostics(self, timeout: float = 3.0) -> dict:
+        """The next diagnostics report as {status name suffix: (level, message, values)}."""
+        count = len(self.received['diagnostics'])
+        assert self.spin_until(lambda: len(self.received['diagnostics']) > count, timeout)
+        report = self.received['diagnostics'][-1]
+        return {status.name.split(': ', 1)[1]: (
+            ord(status.level), status.message, {kv.key: kv.value for kv in status.values})
+            for status in report.status}
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        self.node.destroy_node()
+        self.tester.destroy_node()
+        rclpy.shutdown(context=self.context)

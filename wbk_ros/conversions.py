@@ -1,0 +1,69 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""Message conversion, in one place: ROS messages in, numpy out; numpy in, messages out."""
+
+from array import array
+from typing import Sequence
+
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import Pose, PoseArray, TwistStamped
+from nav_msgs.msg import Odometry
+import numpy as np
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String
+import yaml
+
+
+def stamp_ns(stamp: Time) -> int:
+    """A message stamp in integer nanoseconds."""
+    return stamp.sec * 1_000_000_000 + stamp.nanosec
+
+
+def odometry_base(msg: Odometry) -> tuple:
+    """(position, orientation xyzw, linear, angular) of an Odometry; the twist is in child frame."""
+    pose, twist = msg.pose.pose, msg.twist.twist
+    p, o, lin, ang = pose.position, pose.orientation, twist.linear, twist.angular
+    return (p.x, p.y, p.z), (o.x, o.y, o.z, o.w), (lin.x, lin.y, lin.z), (ang.x, ang.y, ang.z)
+
+
+def pose_array(count: int) -> PoseArray:
+    """A PoseArray holding `count` poses, built once and filled in place every update."""
+    msg = PoseArray()
+    msg.poses = [Pose() for _ in range(count)]
+    return msg
+
+
+def fill_pose_array(msg: PoseArray, poses: np.ndarray) -> None:
+    """Write (N, 7) poses [x y z qx qy qz qw] into the PoseArray's existing Pose objects."""
+    for pose, row in zip(msg.poses, poses.tolist()):
+        position, orientation = pose.position, pose.orientation
+        position.x, position.y, position.z = row[0], row[1], row[2]
+        orientation.x, orientation.y, orientation.z, orientation.w = row[3], row[4], row[5], row[6]
+
+
+def fill_twist(msg: TwistStamped, twist: np.ndarray) -> None:
+    """Write a 6-vector [linear; angular] into a TwistStamped."""
+    values = twist.tolist()
+    linear, angular = msg.twist.linear, msg.twist.angular
+    linear.x, linear.y, linear.z = values[0], values[1], values[2]
+    angular.x, angular.y, angular.z = values[3], values[4], values[5]
+
+
+def labelled_array(labels: Sequence[str], sizes: Sequence[int]) -> Float64MultiArray:
+    """A row-major Float64MultiArray with labelled dimensions."""
+    msg = Float64MultiArray()
+    strides = [int(np.prod(sizes[i:])) for i in range(len(sizes))]
+    msg.layout.dim = [MultiArrayDimension(label=label, size=size, stride=stride)
+                      for label, size, stride in zip(labels, sizes, strides)]
+    return msg
+
+
+def fill_array(msg: Float64MultiArray, values: np.ndarray) -> None:
+    """Set the data of a Float64MultiArray from a numpy array (row-major)."""
+    data = array('d')
+    data.frombytes(np.ascontiguousarray(values, dtype=np.float64).tobytes())
+    msg.data = data
+
+
+def link_names_message(names: Sequence[str]) -> String:
+    """The link names as a YAML list, in PoseArray order."""
+    return String(data=yaml.safe_dump(list(names), default_flow_style=True, width=1 << 20).strip())

@@ -1,0 +1,79 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""Entry point of wbk_demo: the demo motion source, optionally with wbk_node and a status line."""
+
+import argparse
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+
+from wbk_ros.demo_source import DemoSource
+from wbk_ros.resources import config_file
+from wbk_ros.status_monitor import StatusMonitor
+
+
+def parse_args(argv: list) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(prog='wbk_demo', description=__doc__)
+    parser.add_argument('--rate', type=float, default=500.0, help='joint state rate [Hz]')
+    parser.add_argument('--duration', type=float, default=0.0, help='stop after [s]; 0 = never')
+    parser.add_argument('--with-node', action='store_true',
+                        help='also start wbk_node on the demo robot, in its own process')
+    parser.add_argument('--no-status', action='store_true', help='print no live status line')
+    return parser.parse_args(argv)
+
+
+def start_node() -> subprocess.Popen:
+    """wbk_node in its own process, configured by config/demo.yaml."""
+    return subprocess.Popen([sys.executable, '-m', 'wbk_ros.node_main', '--ros-args',
+                             '--params-file', str(config_file('demo.yaml'))], env=os.environ)
+
+
+def stop(process: subprocess.Popen) -> int:
+    process.send_signal(signal.SIGINT)
+    try:
+        return process.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        return process.wait()
+
+
+def main(args: list = None) -> int:
+    """Publish the demo motion until Ctrl-C or --duration."""
+    argv = sys.argv if args is None else args
+    options = parse_args(rclpy.utilities.remove_ros_args(argv)[1:])
+    node_process = start_node() if options.with_node else None
+    rclpy.init(args=argv)
+    executor = SingleThreadedExecutor()
+    nodes = [DemoSource(options.rate)]
+    if not options.no_status:
+        nodes.append(StatusMonitor())
+    for node in nodes:
+        executor.add_node(node)
+    deadline = time.monotonic() + options.duration if options.duration > 0 else None
+    code = 0
+    try:
+        while rclpy.ok() and (deadline is None or time.monotonic() < deadline):
+            executor.spin_once(timeout_sec=0.1)
+            if node_process is not None and node_process.poll() is not None:
+                code = node_process.returncode or 1
+                break
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        sys.stdout.write('\n')
+        for node in nodes:
+            node.destroy_node()
+        executor.shutdown()
+        rclpy.try_shutdown()
+        if node_process is not None and node_process.poll() is None:
+            code = stop(node_process)
+    return code
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,56 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""The demo motion source: the demo humanoid's description, joint states and odometry."""
+
+from nav_msgs.msg import Odometry
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+
+from wbk_ros.core import RobotModel
+from wbk_ros.node import LATCHED_QOS
+from wbk_ros.resources import config_file
+from wbk_ros.stepping_gait import SteppingGait
+
+DEMO_URDF = 'demo_humanoid.urdf'
+
+
+class DemoSource(Node):
+    """Publishes stepping in place: odometry first, then the joint state of the same instant."""
+
+    def __init__(self, rate_hz: float = 500.0, **kwargs):
+        super().__init__('wbk_demo', **kwargs)
+        urdf = config_file(DEMO_URDF).read_text()
+        self.gait = SteppingGait(RobotModel.from_xml(urdf))
+        self.pub_description = self.create_publisher(String, 'robot_description', LATCHED_QOS)
+        self.pub_odom = self.create_publisher(Odometry, 'odom', 10)
+        self.pub_joints = self.create_publisher(JointState, 'joint_states', 10)
+        self.pub_description.publish(String(data=urdf))
+        self.msg_joints = JointState(name=list(self.gait.joint_names))
+        self.msg_odom = Odometry()
+        self.msg_odom.header.frame_id = 'odom'
+        self.msg_odom.child_frame_id = self.gait.model.root_link
+        self.start_ns = self.get_clock().now().nanoseconds
+        self.create_timer(1.0 / rate_hz, self.step)
+
+    def step(self) -> None:
+        """Publish the state at the current time since start."""
+        now = self.get_clock().now()
+        sample = self.gait.sample((now.nanoseconds - self.start_ns) * 1e-9)
+        stamp = now.to_msg()
+        odom = self.msg_odom
+        odom.header.stamp = stamp
+        pose, twist = odom.pose.pose, odom.twist.twist
+        x, y, z, qx, qy, qz, qw = sample.base_pose.tolist()
+        pose.position.x, pose.position.y, pose.position.z = x, y, z
+        pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w = \
+            qx, qy, qz, qw
+        vx, vy, vz, wx, wy, wz = sample.base_twist.tolist()
+        twist.linear.x, twist.linear.y, twist.linear.z = vx, vy, vz
+        twist.angular.x, twist.angular.y, twist.angular.z = wx, wy, wz
+        self.pub_odom.publish(odom)
+        joints = self.msg_joints
+        joints.header.stamp = stamp
+        joints.position = sample.joint_positions.tolist()
+        joints.velocity = sample.joint_velocities.tolist()
+        self.pub_joints.publish(joints)

@@ -1,0 +1,76 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""Counters and timings the node keeps for diagnostics; plain Python, bounded in size."""
+
+from collections import Counter
+from dataclasses import dataclass, field
+import math
+
+MAX_NAMES_REPORTED = 32
+"""Unknown joint names remembered; a flood of random names cannot grow memory."""
+
+
+@dataclass
+class RateMeter:
+    """Messages counted over the current diagnostics period."""
+
+    total: int = 0
+    _period_count: int = 0
+    last_receipt_ns: int = 0
+
+    def tick(self, now_ns: int) -> None:
+        self.total += 1
+        self._period_count += 1
+        self.last_receipt_ns = now_ns
+
+    def take_rate(self, period_s: float) -> float:
+        """Rate [Hz] over the period just ended; starts a new period."""
+        rate = self._period_count / period_s if period_s > 0 else 0.0
+        self._period_count = 0
+        return rate
+
+    def age_s(self, now_ns: int) -> float:
+        """Seconds since the last message; inf before the first."""
+        return (now_ns - self.last_receipt_ns) * 1e-9 if self.total else math.inf
+
+
+@dataclass
+class DurationStats:
+    """Mean and max of durations over the current period."""
+
+    _sum: float = 0.0
+    _count: int = 0
+    _max: float = 0.0
+    total_count: int = 0
+
+    def add(self, seconds: float) -> None:
+        self._sum += seconds
+        self._count += 1
+        self.total_count += 1
+        self._max = max(self._max, seconds)
+
+    def take(self) -> tuple:
+        """(mean, max) [s] over the period just ended; starts a new period."""
+        result = (self._sum / self._count if self._count else 0.0, self._max)
+        self._sum, self._count, self._max = 0.0, 0, 0.0
+        return result
+
+
+@dataclass
+class InputHealth:
+    """What arrived, what was refused and why."""
+
+    joint_states: RateMeter = field(default_factory=RateMeter)
+    odometry: RateMeter = field(default_factory=RateMeter)
+    rejected: Counter = field(default_factory=Counter)
+    events: Counter = field(default_factory=Counter)
+    unknown_names: set = field(default_factory=set)
+
+    def reject(self, reason: str) -> None:
+        self.rejected[reason] += 1
+
+    def note_unknown(self, names: tuple) -> None:
+        for name in names:
+            if len(self.unknown_names) >= MAX_NAMES_REPORTED:
+                return
+            self.unknown_names.add(name)

@@ -1,0 +1,26 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""Topic names derived from frame names."""
+
+import re
+
+_NOT_TOKEN = re.compile(r'[^A-Za-z0-9_]+')
+_REPEATED = re.compile(r'__+')
+
+
+def topic_token(frame: str) -> str:
+    """A frame name as one ROS name token.
+
+    Characters outside [A-Za-z0-9_] become `_`, repeated `_` collapse to one, and a token that
+    would start with a digit (or be empty) gets a leading `_`. `l_sole` stays `l_sole`;
+    `foot.left-1` becomes `foot_left_1`; `3d/cam` becomes `_3d_cam`.
+    """
+    token = _REPEATED.sub('_', _NOT_TOKEN.sub('_', frame))
+    if not token or token[0].isdigit():
+        token = '_' + token.lstrip('_')
+    return token
+
+
+def contact_twist_topic(frame: str) -> str:
+    """Private topic of a contact frame's twist: `~/contacts/<token>/twist`."""
+    return f'~/contacts/{topic_token(frame)}/twist'
