@@ -1,6 +1,7 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Package set-up for wbk_ros (ament_python).
+"""
+Package set-up for wbk_ros (ament_python).
 
 ROS 2 and Pinocchio are not listed in install_requires: in a ROS install they come from apt,
 and in the virtual environment from requirements.txt.

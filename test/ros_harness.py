@@ -87,7 +87,7 @@ class Harness:
         return None
 
     def diagnostics(self, timeout: float = 3.0) -> dict:
-        """The next diagnostics report as {status name suffix: (level, message, values)}."""
+        """Return the next diagnostics report as {status name suffix: (level, message, values)}."""
         count = len(self.received['diagnostics'])
         assert self.spin_until(lambda: len(self.received['diagnostics']) > count, timeout)
         report = self.received['diagnostics'][-1]

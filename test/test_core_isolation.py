@@ -7,7 +7,7 @@ import sys
 
 from conftest import PACKAGE_DIR
 
-BLOCK_RCLPY = '''
+BLOCK_RCLPY = """
 import sys
 class Block:
     def find_spec(self, name, path=None, target=None):
@@ -20,7 +20,7 @@ model = RobotModel.from_file("config/demo_humanoid.urdf")
 WholeBodyKinematics(model).update(RobotState(model).q)
 assert not any(m.startswith("rclpy") for m in sys.modules)
 print("core ok")
-'''
+"""
 
 
 def test_core_imports_and_runs_without_rclpy():

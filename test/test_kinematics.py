@@ -1,14 +1,12 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """Kinematics against closed forms and finite differences of forward kinematics."""
-
 import math
 
+from conftest import fixture_urdf
 import numpy as np
 import pinocchio as pin
 import pytest
-
-from conftest import fixture_urdf
 from wbk_ros.core import (
     FrameError,
     RobotModel,
@@ -17,6 +15,7 @@ from wbk_ros.core import (
     VelocityUnknownError,
     WholeBodyKinematics,
 )
+
 
 EPS = 1e-6
 
@@ -32,12 +31,11 @@ def rot_y(angle):
 
 
 def random_state(model, rng):
-    """A random configuration (base within 1 m) and velocity."""
+    """Draw a random configuration (base within 1 m) and velocity."""
     pin_model = model.pin_model
-    lower = np.where(np.isfinite(pin_model.lowerPositionLimit) &
-                     (np.abs(pin_model.lowerPositionLimit) < 1e3), pin_model.lowerPositionLimit, -1)
-    upper = np.where(np.isfinite(pin_model.upperPositionLimit) &
-                     (np.abs(pin_model.upperPositionLimit) < 1e3), pin_model.upperPositionLimit, 1)
+    lower, upper = pin_model.lowerPositionLimit, pin_model.upperPositionLimit
+    lower = np.where(np.abs(lower) < 1e3, lower, -1.0)
+    upper = np.where(np.abs(upper) < 1e3, upper, 1.0)
     pin.seed(int(rng.integers(1 << 31)))
     q = pin.randomConfiguration(pin_model, lower, upper)
     return q, rng.standard_normal(model.nv)
@@ -50,7 +48,8 @@ def placement(model, q, frame):
 
 
 def fd_twist(model, q, direction, frame):
-    """Central finite difference of the frame's motion along a tangent direction of q.
+    """
+    Central finite difference of the frame's motion along a tangent direction of q.
 
     Returns the LOCAL twist and the world rotation and position for re-expressing it.
     """
@@ -213,8 +212,9 @@ def test_com_matches_a_mass_weighted_sum(talos):
     position = sum(m * (data.oMi[i].act(talos.pin_model.inertias[i].lever))
                    for i, m in enumerate(masses)) / sum(masses)
     assert k.com() == pytest.approx(position, abs=1e-12)
-    plus = WholeBodyKinematics(talos).update(pin.integrate(talos.pin_model, q, EPS * v)).com().copy()
-    minus = WholeBodyKinematics(talos).update(pin.integrate(talos.pin_model, q, -EPS * v)).com()
+    wbk = WholeBodyKinematics(talos)
+    plus = wbk.update(pin.integrate(talos.pin_model, q, EPS * v)).com().copy()
+    minus = wbk.update(pin.integrate(talos.pin_model, q, -EPS * v)).com()
     assert k.com_velocity() == pytest.approx((plus - minus) / (2 * EPS), abs=1e-6)
 
 

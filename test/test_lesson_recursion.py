@@ -1,19 +1,18 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The lesson's recursion, written here from the URDF alone, against the core on Talos.
+"""
+The lesson's recursion, written here from the URDF alone, against the core on Talos.
 
 Parent map from the XML, per-joint exponential (Rodrigues), world transforms composed root to
 leaf, Jacobian columns for ancestor joints only, and a base block that is the motion transform
 of the base, not the identity. Mimic joints add their multiplier times their column to the leader.
 """
-
 import xml.etree.ElementTree as ElementTree
 
+from conftest import robot_urdf, TALOS
 import numpy as np
 import pinocchio as pin
 import pytest
-
-from conftest import TALOS, robot_urdf
 from test_kinematics import random_state
 from wbk_ros.core import RobotState, WholeBodyKinematics
 

@@ -1,25 +1,24 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """wbk_node end to end, in process: outputs against independent numbers, merging, rejections."""
-
 import math
 
+from conftest import DEMO_URDF, robot_urdf, TALOS
 from geometry_msgs.msg import TwistStamped
+from messages import joint_state, odometry
 import numpy as np
 import pinocchio as pin
 from pinocchio.utils import zero
 import pytest
 from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
 from rclpy.experimental import EventsExecutor
-from std_msgs.msg import String
-import yaml
-
-from conftest import DEMO_URDF, robot_urdf, TALOS
-from messages import joint_state, odometry
 from ros_harness import Harness
+from std_msgs.msg import String
 from test_kinematics import random_state
 from wbk_ros.core import RobotModel
 from wbk_ros.stepping_gait import STEP_PERIOD, SteppingGait
+import yaml
+
 
 CONTACTS = ['left_sole_link', 'right_sole_link']
 
@@ -39,8 +38,8 @@ def talos_inputs(talos, seed=1, at=2.5):
     names = list(talos.joint_names)
     positions = [q[talos.joint_slots[n].idx_q] for n in names]
     velocities = [v[talos.joint_slots[n].idx_v] for n in names]
-    return q, v, odometry(q[:7], v[:6], 'base_link', at), joint_state(names, positions,
-                                                                     velocities, at)
+    odom = odometry(q[:7], v[:6], 'base_link', at)
+    return q, v, odom, joint_state(names, positions, velocities, at)
 
 
 def reference_frame_velocity(model, q, v, frame):

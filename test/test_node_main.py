@@ -1,16 +1,15 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """The wbk_node console script: bad start-up exits non-zero in one line; SIGTERM exits 0."""
-
 from pathlib import Path
 import signal
 import subprocess
 import sys
 import time
 
+from conftest import DEMO_URDF
 import pytest
 
-from conftest import DEMO_URDF
 
 WBK_NODE = str(Path(sys.executable).parent / 'wbk_node')
 

@@ -1,14 +1,12 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """State assembly: by name, partial merges, continuous and mimic joints, odometry, rejections."""
-
 import math
 
+from conftest import fixture_urdf
 import numpy as np
 import pinocchio as pin
 import pytest
-
-from conftest import fixture_urdf
 from wbk_ros.core import (
     ConfigError,
     LengthMismatchError,
@@ -64,7 +62,8 @@ def test_mimic_values_are_ignored():
 
 def test_base_pose_and_body_twist_go_to_the_free_flyer_unchanged(model):
     state = RobotState(model)
-    state.set_base([1, 2, 3], [0, 0, math.sin(0.2), math.cos(0.2)], [0.1, 0.2, 0.3], [0.4, 0.5, 0.6])
+    state.set_base([1, 2, 3], [0, 0, math.sin(0.2), math.cos(0.2)], [0.1, 0.2, 0.3],
+                   [0.4, 0.5, 0.6])
     assert state.q[:7].tolist() == pytest.approx([1, 2, 3, 0, 0, math.sin(0.2), math.cos(0.2)])
     assert state.v[:6].tolist() == [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]
 
@@ -76,7 +75,7 @@ def test_slightly_off_unit_quaternion_is_normalized(model):
 
 
 def test_base_frame_pose_converts_to_the_root(model):
-    """imu is at (0.1, 0.2, 0.3) in base_link, yawed by +90 degrees."""
+    """The imu frame is at (0.1, 0.2, 0.3) in base_link, yawed by +90 degrees."""
     state = RobotState(model, base_frame='imu')
     state.set_base([5, 0, 0], [0, 0, 0, 1], [0, 0, 0], [0, 0, 0])
     # world_R_root = Rz(-90 deg); root origin = imu origin - world_R_root @ (0.1, 0.2, 0.3)

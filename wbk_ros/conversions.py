@@ -14,19 +14,19 @@ import yaml
 
 
 def stamp_ns(stamp: Time) -> int:
-    """A message stamp in integer nanoseconds."""
+    """Return a message stamp in integer nanoseconds."""
     return stamp.sec * 1_000_000_000 + stamp.nanosec
 
 
 def odometry_base(msg: Odometry) -> tuple:
-    """(position, orientation xyzw, linear, angular) of an Odometry; the twist is in child frame."""
+    """Return (position, orientation xyzw, linear, angular); the twist is in child_frame_id."""
     pose, twist = msg.pose.pose, msg.twist.twist
     p, o, lin, ang = pose.position, pose.orientation, twist.linear, twist.angular
     return (p.x, p.y, p.z), (o.x, o.y, o.z, o.w), (lin.x, lin.y, lin.z), (ang.x, ang.y, ang.z)
 
 
 def pose_array(count: int) -> PoseArray:
-    """A PoseArray holding `count` poses, built once and filled in place every update."""
+    """Build a PoseArray of `count` poses, to be filled in place every update."""
     msg = PoseArray()
     msg.poses = [Pose() for _ in range(count)]
     return msg
@@ -49,7 +49,7 @@ def fill_twist(msg: TwistStamped, twist: np.ndarray) -> None:
 
 
 def labelled_array(labels: Sequence[str], sizes: Sequence[int]) -> Float64MultiArray:
-    """A row-major Float64MultiArray with labelled dimensions."""
+    """Build a row-major Float64MultiArray with labelled dimensions."""
     msg = Float64MultiArray()
     strides = [int(np.prod(sizes[i:])) for i in range(len(sizes))]
     msg.layout.dim = [MultiArrayDimension(label=label, size=size, stride=stride)
@@ -65,5 +65,5 @@ def fill_array(msg: Float64MultiArray, values: np.ndarray) -> None:
 
 
 def link_names_message(names: Sequence[str]) -> String:
-    """The link names as a YAML list, in PoseArray order."""
+    """Return the link names as a YAML list, in PoseArray order."""
     return String(data=yaml.safe_dump(list(names), default_flow_style=True, width=1 << 20).strip())

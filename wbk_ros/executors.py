@@ -14,5 +14,5 @@ DEFAULT_EXECUTOR = 'single'
 
 
 def make_executor(name: str) -> Executor:
-    """A new executor of the named kind."""
+    """Create an executor of the named kind."""
     return EXECUTORS[name]()

@@ -7,7 +7,7 @@ import time
 from typing import Callable, Optional
 
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PointStamped, PoseArray, TwistStamped, Vector3Stamped
+from geometry_msgs.msg import PointStamped, PoseArray, Vector3Stamped
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
@@ -118,7 +118,8 @@ class WbkNode(Node):
         self.pub_names.publish(conversions.link_names_message(pipeline.kinematics.link_names))
         self.get_logger().info(
             f'model "{model.name}": nq={model.nq} nv={model.nv} '
-            f'{len(pipeline.kinematics.link_names)} links, contacts {list(self.config.contact_frames)}')
+            f'{len(pipeline.kinematics.link_names)} links, '
+            f'contacts {list(self.config.contact_frames)}')
 
     def _replace_pipeline(self, pipeline: Optional[OutputPipeline]) -> None:
         if self.pipeline is not None:
@@ -179,7 +180,7 @@ class WbkNode(Node):
             self._publish(pipeline, stamp)
 
     def _check_time(self, stamp_ns: int, pipeline: OutputPipeline) -> None:
-        """A stamp going backwards (a looping bag) drops the held odometry pairing."""
+        """Drop the held odometry pairing when the stamp goes backwards (a looping bag)."""
         last = self.last_joint_stamp_ns
         self.last_joint_stamp_ns = stamp_ns
         if last is not None and stamp_ns < last:
@@ -230,7 +231,8 @@ class WbkNode(Node):
             self.destroy_timer(self.rate_timer)
             self.rate_timer = None
         if self.config.publish_rate > 0:
-            self.rate_timer = self.create_timer(1.0 / self.config.publish_rate, self._on_rate_timer)
+            self.rate_timer = self.create_timer(
+                1.0 / self.config.publish_rate, self._on_rate_timer)
 
     def _check_parameters(self, changed: list) -> SetParametersResult:
         """Refuse bad values, and frame names the current model does not have."""

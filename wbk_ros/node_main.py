@@ -10,7 +10,7 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.impl.implementation_singleton import rclpy_implementation
 
 from wbk_ros.core import WbkError
-from wbk_ros.executors import EXECUTORS, DEFAULT_EXECUTOR, make_executor
+from wbk_ros.executors import DEFAULT_EXECUTOR, EXECUTORS, make_executor
 from wbk_ros.node import WbkNode
 
 

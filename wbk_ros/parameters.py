@@ -88,7 +88,7 @@ def check(name: str, value: Any) -> Optional[str]:
 
 
 def _value(node: Node, name: str) -> Any:
-    """A parameter's value; None for a string array declared without a value ([])."""
+    """Return a parameter's value; None for a string array declared without one ([])."""
     try:
         return node.get_parameter(name).value
     except ParameterUninitializedException:
@@ -96,7 +96,7 @@ def _value(node: Node, name: str) -> Any:
 
 
 def read(node: Node, overrides: Optional[dict] = None) -> NodeConfig:
-    """The node's parameters as a NodeConfig; raises ConfigError naming a bad parameter."""
+    """Read the parameters into a NodeConfig; raise ConfigError naming a bad parameter."""
     values = {spec.name: _value(node, spec.name) for spec in SPECS}
     values.update(overrides or {})
     for name, value in values.items():

@@ -1,6 +1,7 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Stepping in place for the demo humanoid, kinematically consistent with a planted stance foot.
+"""
+Stepping in place for the demo humanoid, kinematically consistent with a planted stance foot.
 
 Joint motion is scripted; the base follows from the stance sole: its pose from the sole's fixed
 world pose and the leg's forward kinematics, its twist from J_c v = 0 solved for the base block.
@@ -76,7 +77,8 @@ class SteppingGait:
         velocity = np.zeros(len(self.joint_names))
         step = int(t // STEP_PERIOD)
         s = (t % STEP_PERIOD) / STEP_PERIOD
-        bump, bump_rate = math.sin(math.pi * s) ** 2, math.pi * math.sin(2 * math.pi * s) / STEP_PERIOD
+        bump = math.sin(math.pi * s) ** 2
+        bump_rate = math.pi * math.sin(2 * math.pi * s) / STEP_PERIOD
         stance = 'l' if step % 2 == 0 else 'r'
         sway_sign = 1.0 if stance == 'l' else -1.0
 

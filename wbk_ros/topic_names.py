@@ -9,7 +9,8 @@ _REPEATED = re.compile(r'__+')
 
 
 def topic_token(frame: str) -> str:
-    """A frame name as one ROS name token.
+    """
+    Turn a frame name into one ROS name token.
 
     Characters outside [A-Za-z0-9_] become `_`, repeated `_` collapse to one, and a token that
     would start with a digit (or be empty) gets a leading `_`. `l_sole` stays `l_sole`;

@@ -1,6 +1,7 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Whole-body kinematics core: Pinocchio only, never rclpy.
+"""
+Whole-body kinematics core: Pinocchio only, never rclpy.
 
 Data flows one way: a URDF becomes a `RobotModel`; joint and base inputs become a `RobotState`
 (q, v); `WholeBodyKinematics.update` turns a state into `Kinematics`, which answers queries.

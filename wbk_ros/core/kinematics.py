@@ -17,7 +17,8 @@ from wbk_ros.core.reference_frames import (
 
 
 class WholeBodyKinematics:
-    """Runs the Pinocchio work once per state and holds the buffers its results are read from.
+    """
+    Runs the Pinocchio work once per state and holds the buffers its results are read from.
 
     Per update: forward kinematics with velocities, all frame placements, all joint Jacobians,
     the stacked contact Jacobian `J_c`, the residual `J_c v` and the center of mass.
@@ -33,7 +34,8 @@ class WholeBodyKinematics:
         self.contact_model = parse_contact_model(contact_model)
         self.reference_frame = parse_reference_frame(reference_frame)
         self._link_ids = [_frame_id(model, name, 'link') for name in self.link_names]
-        self._contact_ids = [_frame_id(model, name, 'contact frame') for name in self.contact_frames]
+        self._contact_ids = [_frame_id(model, name, 'contact frame')
+                             for name in self.contact_frames]
         rows = self.contact_model.rows
         # Hot path: placements are read through references cached once (data.oMf never
         # reallocates), into buffers allocated once.
@@ -79,7 +81,8 @@ class WholeBodyKinematics:
             self.reference_frame
         for k, frame_id in enumerate(self._contact_ids):
             block = slice(rows * k, rows * (k + 1))
-            self._contact_jacobian[block] = pin.getFrameJacobian(model, data, frame_id, frame)[:rows]
+            jacobian = pin.getFrameJacobian(model, data, frame_id, frame)
+            self._contact_jacobian[block] = jacobian[:rows]
             if with_velocity:
                 velocity = pin.getFrameVelocity(model, data, frame_id, frame).vector
                 self._contact_velocities[k] = velocity
@@ -87,7 +90,8 @@ class WholeBodyKinematics:
 
 
 class Kinematics:
-    """Kinematics that are up to date for one state; valid until the next update.
+    """
+    Kinematics that are up to date for one state; valid until the next update.
 
     Arrays returned are read-only views of numpy buffers the next update overwrites: copy to
     keep. They never point into Pinocchio's memory, so they stay valid after their owner is gone.

@@ -122,7 +122,8 @@ class RobotModel:
             if joint.shortname() == 'JointModelMimic':
                 mimic.append(name)
             elif joint.nq == 1 and joint.nv == 1:
-                self.joint_slots[name] = JointSlot(name, JointKind.SCALAR, joint.idx_q, joint.idx_v)
+                self.joint_slots[name] = JointSlot(
+                    name, JointKind.SCALAR, joint.idx_q, joint.idx_v)
             elif joint.nq == 2 and joint.nv == 1:
                 self.joint_slots[name] = JointSlot(
                     name, JointKind.UNBOUNDED, joint.idx_q, joint.idx_v)
@@ -155,7 +156,8 @@ def _parse_description(xml: str) -> ElementTree.Element:
 
 
 def _joints_to_visit_late(root: ElementTree.Element) -> set:
-    """Joints whose subtree holds a mimic joint whose leader lies outside that subtree.
+    """
+    Joints whose subtree holds a mimic joint whose leader lies outside that subtree.
 
     Pinocchio needs each mimic leader built before its follower, and builds sibling joints in
     name order; renaming these joints to sort last puts every leader first.

@@ -50,7 +50,8 @@ class _NameLayout:
 
 
 class RobotState:
-    """Configuration q and velocity v of a model, updated from partial inputs by name.
+    """
+    Configuration q and velocity v of a model, updated from partial inputs by name.
 
     q[0:7]: base position [m] in the world and unit quaternion [qx, qy, qz, qw];
     v[0:6]: base linear [m/s] and angular [rad/s] velocity expressed in the base (root) frame,
@@ -89,12 +90,13 @@ class RobotState:
 
     @property
     def has_velocity(self) -> bool:
-        """The latest input of every joint carried a velocity (and the base twist is known)."""
+        """Tell whether every joint's latest input carried a velocity and the base is known."""
         return self.base_known and bool(self._velocity_known.all())
 
     def set_base(self, position: Sequence[float], orientation: Sequence[float],
                  linear: Sequence[float], angular: Sequence[float]) -> None:
-        """Set the base from odometry: pose of `base_frame` in the world, twist in `base_frame`.
+        """
+        Set the base from odometry: pose of `base_frame` in the world, twist in `base_frame`.
 
         position [m], orientation [qx, qy, qz, qw], linear [m/s] and angular [rad/s] velocity
         expressed in `base_frame`, as nav_msgs/Odometry carries them.
@@ -119,7 +121,8 @@ class RobotState:
 
     def set_joints(self, names: Sequence[str], positions: Sequence[float] = (),
                    velocities: Sequence[float] = ()) -> JointUpdate:
-        """Merge joint positions [rad or m] and velocities by name; empty arrays are absent.
+        """
+        Merge joint positions [rad or m] and velocities by name; empty arrays are absent.
 
         Continuous joints enter q as (cos, sin); mimic joints are ignored (they follow their
         leader). The whole message is refused, changing nothing, if any array is malformed.
@@ -149,7 +152,8 @@ class RobotState:
 
     def _build_layout(self, names: tuple) -> _NameLayout:
         slots = self.model.joint_slots
-        msg_scalar, q_scalar, msg_unbounded, q_cos, msg_all, v_all, slot_ids = ([] for _ in range(7))
+        msg_scalar, q_scalar, msg_unbounded, q_cos = [], [], [], []
+        msg_all, v_all, slot_ids = [], [], []
         unknown, mimic = [], []
         for i, name in enumerate(names):
             slot = slots.get(name)
@@ -171,7 +175,8 @@ class RobotState:
 
         return _NameLayout(
             len(names), index(msg_scalar), index(q_scalar), index(msg_unbounded), index(q_cos),
-            index(msg_all), index(v_all), index(slot_ids), JointUpdate(tuple(unknown), tuple(mimic)))
+            index(msg_all), index(v_all), index(slot_ids),
+            JointUpdate(tuple(unknown), tuple(mimic)))
 
 
 def _values(values: Sequence[float], size: int, what: str) -> Optional[np.ndarray]:
@@ -187,7 +192,7 @@ def _values(values: Sequence[float], size: int, what: str) -> Optional[np.ndarra
 
 
 def _unit_quaternion(quaternion: np.ndarray) -> np.ndarray:
-    """The quaternion normalized, if it is within tolerance of unit norm."""
+    """Normalize a quaternion that is within tolerance of unit norm; refuse others."""
     norm = float(np.linalg.norm(quaternion))
     if norm < ZERO_NORM:
         raise ZeroQuaternionError('orientation quaternion has zero norm')
