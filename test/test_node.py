@@ -5,7 +5,7 @@ import math
 
 from conftest import DEMO_URDF, robot_urdf, TALOS
 from geometry_msgs.msg import TwistStamped
-from messages import joint_state, odometry
+from messages import joint_state, odometry, stamp
 import numpy as np
 import pinocchio as pin
 from pinocchio.utils import zero
@@ -13,6 +13,7 @@ import pytest
 from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
 from rclpy.experimental import EventsExecutor
 from ros_harness import Harness
+from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 from test_kinematics import random_state
 from wbk_ros.core import RobotModel
@@ -192,3 +193,20 @@ def test_model_from_the_latched_topic_is_replaced_and_a_bad_one_is_refused():
 
 def _string(text):
     return String(data=text)
+
+
+def test_sim_time_stamps_zero_stamped_joint_states_with_the_clock(talos):
+    h = Harness({'urdf_path': str(robot_urdf(TALOS)), 'use_sim_time': True})
+    try:
+        assert h.connected()
+        clock = h.tester.create_publisher(Clock, '/clock', 10)
+        clock.publish(Clock(clock=stamp(1000.5)))
+        assert h.spin_until(lambda: h.node.get_clock().now().nanoseconds == 1000_500_000_000)
+        q, v, odom, joints = talos_inputs(talos, at=1000.4)
+        joints.header.stamp = stamp(0.0)
+        poses = h.send(odom, joints)
+        assert (poses.header.stamp.sec, poses.header.stamp.nanosec) == (1000, 500_000_000)
+        assert h.node.health.events['zero_stamp'] == 1
+        assert h.node.odometry_age_s() == pytest.approx(0.1)
+    finally:
+        h.close()
