@@ -1,0 +1,165 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""The node under bad input and faults: it keeps answering every good message and says why."""
+from collections import Counter
+import math
+import time
+
+from conftest import DEMO_URDF
+from messages import joint_state, odometry
+import numpy as np
+import pytest
+from ros_harness import Harness
+from std_msgs.msg import String
+from wbk_ros.core import RobotModel
+from wbk_ros.stepping_gait import SteppingGait
+
+
+FUZZ_MALFORMED = 10_000
+
+
+@pytest.fixture
+def demo():
+    model = RobotModel.from_file(DEMO_URDF)
+    harness = Harness({'urdf_path': str(DEMO_URDF), 'contact_frames': ['l_sole', 'r_sole']})
+    assert harness.connected()
+    yield harness, SteppingGait(model)
+    harness.close()
+
+
+def valid_pair(gait, t):
+    sample = gait.sample(t)
+    return (odometry(sample.base_pose, sample.base_twist, 'base_link', 1 + t),
+            joint_state(gait.joint_names, sample.joint_positions, sample.joint_velocities, 1 + t))
+
+
+def malformed(kind, gait, rng, t):
+    """One malformed message of the given kind: (reason, odometry or None, joints or None)."""
+    odom, joints = valid_pair(gait, t)
+    names = list(joints.name)
+    if kind == 'length_mismatch':
+        cut = int(rng.integers(1, len(names)))
+        return None, joint_state(names, joints.position[:cut], (), 1 + t)
+    if kind == 'non_finite_joint':
+        positions = list(joints.position)
+        positions[int(rng.integers(len(names)))] = rng.choice([math.nan, math.inf, -math.inf])
+        return None, joint_state(names, positions, joints.velocity, 1 + t)
+    pose = [odom.pose.pose.position.x, 0.0, 0.9, 0.0, 0.0, 0.0, 1.0]
+    if kind == 'zero_quaternion':
+        pose[3:7] = [0.0, 0.0, 0.0, 0.0]
+    elif kind == 'non_finite_odom':
+        pose[int(rng.integers(7))] = math.nan
+    elif kind == 'non_unit_quaternion':
+        pose[6] = 1.5
+    child = 'imu_link' if kind == 'wrong_child_frame' else 'base_link'
+    return odometry(pose, [0.0] * 6, child, 1 + t), None
+
+
+REASON = {'length_mismatch': 'length_mismatch', 'non_finite_joint': 'non_finite',
+          'zero_quaternion': 'zero_quaternion', 'non_finite_odom': 'non_finite',
+          'non_unit_quaternion': 'non_unit_quaternion', 'wrong_child_frame': 'wrong_child_frame'}
+
+
+def deliver(h, odom=None, joints=None):
+    """Publish and spin until the node has taken the message."""
+    if odom is not None:
+        before = h.node.health.odometry.total
+        h.pub_odom.publish(odom)
+        assert h.spin_until(lambda: h.node.health.odometry.total > before)
+    if joints is not None:
+        before = h.node.health.joint_states.total
+        h.pub_joints.publish(joints)
+        assert h.spin_until(lambda: h.node.health.joint_states.total > before)
+
+
+def test_fuzz_every_valid_joint_state_is_answered_and_rejections_are_counted(demo):
+    h, gait = demo
+    rng = np.random.default_rng(2026)
+    deliver(h, *valid_pair(gait, 0.0))
+    assert h.spin_until(lambda: len(h.received['poses']) == 1)
+    sent, valid = Counter(), 1
+    for i in range(FUZZ_MALFORMED):
+        t = 0.001 * (i + 1)
+        kind = str(rng.choice(list(REASON)))
+        deliver(h, *malformed(kind, gait, rng, t))
+        sent[REASON[kind]] += 1
+        if i % 5 == 4:
+            deliver(h, *valid_pair(gait, t))
+            valid += 1
+    assert h.spin_until(lambda: len(h.received['poses']) == valid, timeout=10)
+    h.spin_for(0.2)
+    assert len(h.received['poses']) == valid
+    assert dict(h.node.health.rejected) == dict(sent)
+    values = h.diagnostics()['inputs'][2]
+    for reason, count in sent.items():
+        assert values[f'rejected: {reason}'] == str(count)
+
+
+def test_stamp_going_backwards_drops_the_odometry_pairing_until_new_odometry(demo):
+    h, gait = demo
+    odom, joints = valid_pair(gait, 5.0)
+    h.send(odom, joints)
+    _, earlier = valid_pair(gait, 1.0)
+    count = len(h.received['poses'])
+    deliver(h, None, earlier)
+    h.spin_for(0.1)
+    assert len(h.received['poses']) == count
+    assert h.node.health.events['time_jump_back'] == 1
+    odom, joints = valid_pair(gait, 1.01)
+    assert h.send(odom, joints).header.stamp == joints.header.stamp
+
+
+def test_odometry_silence_warns_after_the_timeout_and_recovers(demo):
+    h, gait = demo
+    h.send(*valid_pair(gait, 0.0))
+    h.spin_for(0.3)
+    level, message, _ = h.diagnostics()['inputs']
+    assert (level, message) == (1, 'odometry older than odom_timeout')
+    reports = len(h.received['diagnostics'])
+    deadline = time.monotonic() + 4.0
+    while len(h.received['diagnostics']) < reports + 2 and time.monotonic() < deadline:
+        h.send(*valid_pair(gait, time.monotonic()))
+        h.spin_for(0.01)
+    assert ord(h.received['diagnostics'][-1].status[1].level) == 0
+
+
+def chain_urdf(links: int) -> str:
+    body = ['<robot name="chain">', '<link name="l0"/>']
+    for i in range(1, links):
+        body.append(f'<link name="l{i}"/><joint name="j{i}" type="revolute"><parent link='
+                    f'"l{i - 1}"/><child link="l{i}"/><origin xyz="0 0 0.01"/><axis xyz="0 1 0"/>'
+                    '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>')
+    return '\n'.join(body + ['</robot>'])
+
+
+def test_descriptions_replaced_by_a_larger_model_and_bad_ones_refused_quickly():
+    h = Harness({})
+    try:
+        h.pub_description.publish(String(data=DEMO_URDF.read_text()))
+        assert h.spin_until(lambda: h.received['names'])
+        h.pub_description.publish(String(data=chain_urdf(500)))
+        # Pinocchio's Data for a 500-joint chain takes seconds to allocate (nv x nv blocks).
+        assert h.spin_until(lambda: len(h.received['names']) == 2, timeout=60)
+        assert h.node.model.nv == 6 + 499
+        joints = joint_state([f'j{i}' for i in range(1, 500)], [0.1] * 499, [0.0] * 499)
+        poses = h.send(odometry([0, 0, 0, 0, 0, 0, 1], [0] * 6, 'l0'), joints)
+        assert len(poses.poses) == 500
+        tip = poses.poses[-1].position
+        expected = sum(0.01 * np.array([math.sin(0.1 * k), 0, math.cos(0.1 * k)])
+                       for k in range(0, 499))
+        assert [tip.x, tip.y, tip.z] == pytest.approx(expected, abs=1e-9)
+        bad = {
+            'oversized': '<robot name="big"><link name="a"/>' + ' ' * (11 << 20) + '</robot>',
+            'entities': '<?xml version="1.0"?><!DOCTYPE r [<!ENTITY a "x"><!ENTITY b "&a;&a;">]>'
+                        '<robot name="bomb"><link name="&b;"/></robot>',
+        }
+        for text in bad.values():
+            started = time.monotonic()
+            refused = h.node.health.events['description_rejected']
+            h.pub_description.publish(String(data=text))
+            assert h.spin_until(
+                lambda: h.node.health.events['description_rejected'] > refused, timeout=10)
+            assert time.monotonic() - started < 2.0
+            assert h.node.model.name == 'chain'
+    finally:
+        h.close()
