@@ -26,5 +26,8 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(PY) bench/run_bench.py
 
+soak: $(STAMP)
+	cd bench && ../$(PY) soak.py
+
 clean:
 	rm -rf $(VENV) build install log .pytest_cache

@@ -1,0 +1,196 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Benchmark every stage against its floor, measured in the same run; prints a table, writes JSON.
+
+Stages: (1) raw Pinocchio floor, (2) core update, (3) node update from callback entry to the last
+publish, (4) the lesson's numpy recursion, (6) scaling with random trees, (7) node memory growth.
+"""
+
+import json
+import os
+from pathlib import Path
+import resource
+import sys
+import time
+
+import numpy as np
+import pinocchio as pin
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent / 'test'))
+os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+os.environ.setdefault('ROS_DOMAIN_ID', str(os.getpid() % 90 + 5))
+
+from conftest import robot_urdf  # noqa: E402, I100 (after the sys.path set-up)
+from messages import joint_state, odometry  # noqa: E402
+from test_kinematics import random_state  # noqa: E402
+from test_lesson_recursion import Tree  # noqa: E402
+from wbk_ros.core import RobotModel, RobotState, WholeBodyKinematics  # noqa: E402
+
+ROBOTS = {
+    'talos': ('talos_data/robots/talos_full_v2.urdf', 'base_link',
+              ['left_sole_link', 'right_sole_link', 'gripper_left_base_link',
+               'gripper_right_base_link']),
+    'solo12': ('solo_description/robots/solo12.urdf', 'base_link',
+               ['FL_FOOT', 'FR_FOOT', 'HL_FOOT', 'HR_FOOT']),
+}
+
+
+def median_us(function, repeat: int = 2000) -> float:
+    """Median wall time of one call [us], over `repeat` calls after a warm-up."""
+    for _ in range(50):
+        function()
+    samples = np.empty(repeat)
+    for i in range(repeat):
+        started = time.perf_counter()
+        function()
+        samples[i] = time.perf_counter() - started
+    return float(np.median(samples) * 1e6)
+
+
+def inputs(model, seed=1):
+    q, v = random_state(model, np.random.default_rng(seed))
+    names = list(model.joint_names)
+    positions = np.array([q[model.joint_slots[n].idx_q] for n in names])
+    velocities = np.array([v[model.joint_slots[n].idx_v] for n in names])
+    return q, v, names, positions, velocities
+
+
+def floor_us(model, q, v, contacts) -> float:
+    pin_model, data = model.pin_model, model.pin_model.createData()
+    ids = [model.frame_id(c) for c in contacts]
+    frame = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+    def run():
+        pin.forwardKinematics(pin_model, data, q, v)
+        pin.updateFramePlacements(pin_model, data)
+        pin.computeJointJacobians(pin_model, data)
+        for i in ids:
+            pin.getFrameJacobian(pin_model, data, i, frame) @ v
+    return median_us(run)
+
+
+def core_us(model, q, v, names, positions, velocities, contacts) -> float:
+    state = RobotState(model)
+    kinematics = WholeBodyKinematics(model, contact_frames=contacts)
+    position, orientation, linear, angular = q[:3], q[3:7], v[:3], v[3:6]
+    positions, velocities = positions.tolist(), velocities.tolist()
+
+    def run():
+        state.set_base(position, orientation, linear, angular)
+        state.set_joints(names, positions, velocities)
+        k = kinematics.update(state.q, state.v)
+        k.link_poses()
+        k.contact_residual()
+    return median_us(run)
+
+
+def seed_us(model, q, v, contacts, tree) -> tuple:
+    """Time the lesson's recursion for all poses and contact Jacobians, once checked equal."""
+    base = pin.XYZQUATToSE3(q[:7])
+    angles = {name: q[slot.idx_q] for name, slot in model.joint_slots.items()}
+    column_of = {name: slot.idx_v for name, slot in model.joint_slots.items()}
+    k = WholeBodyKinematics(model, contact_frames=contacts).update(q, v)
+
+    def run():
+        pose = tree.world(base.rotation, base.translation, angles)
+        return [tree.jacobian(c, pose, base.rotation, base.translation, column_of, model.nv)
+                for c in contacts]
+    for contact, jacobian in zip(contacts, run()):
+        assert np.allclose(jacobian, k.frame_jacobian(contact)), 'seed disagrees with the core'
+    return median_us(run, repeat=30)
+
+
+def node_us(model_path, q, v, names, positions, velocities, contacts, updates: int) -> tuple:
+    """Node update per call of the JointState callback, and RSS growth over many updates."""
+    import rclpy
+    from rclpy.parameter import Parameter
+    from wbk_ros.node import WbkNode
+    rclpy.init()
+    node = WbkNode(parameter_overrides=[Parameter('urdf_path', value=str(model_path)),
+                                        Parameter('contact_frames', value=contacts)])
+    node._on_odometry(odometry(q[:7], v[:6], 'base_link'))
+    msg = joint_state(names, positions, velocities)
+    per_update = median_us(lambda: node._on_joint_state(msg))
+    for _ in range(1000):
+        node._on_joint_state(msg)
+    rss_start = rss_mb()
+    for _ in range(updates):
+        node._on_joint_state(msg)
+    growth = rss_mb() - rss_start
+    node.destroy_node()
+    rclpy.shutdown()
+    return per_update, growth
+
+
+def rss_mb() -> float:
+    with open('/proc/self/statm') as statm:
+        return int(statm.read().split()[1]) * resource.getpagesize() / 2**20
+
+
+def random_tree(links: int, rng) -> str:
+    body = ['<robot name="tree">', '<link name="l0"/>']
+    for i in range(1, links):
+        parent = int(rng.integers(0, i))
+        axis = ' '.join(str(a) for a in np.eye(3)[i % 3].astype(int))
+        body.append(f'<link name="l{i}"/><joint name="j{i}" type="revolute"><parent link='
+                    f'"l{parent}"/><child link="l{i}"/><origin xyz="0.05 0 0.02"/>'
+                    f'<axis xyz="{axis}"/><limit lower="-1" upper="1" effort="1" velocity="1"/>'
+                    '</joint>')
+    return '\n'.join(body + ['</robot>'])
+
+
+def scaling(rng) -> dict:
+    result = {}
+    for links in (10, 30, 100, 300, 600):
+        model = RobotModel.from_xml(random_tree(links, rng))
+        q, v, names, positions, velocities = inputs(model)
+        leaves = [model.link_names[-1], model.link_names[-2]]
+        per_update = core_us(model, q, v, names, positions, velocities, leaves)
+        result[links] = per_update / links
+    return result
+
+
+def main() -> int:
+    rng = np.random.default_rng(0)
+    rows, report = [], {'machine': os.uname().machine, 'cores': os.cpu_count()}
+    for robot, (path, _, all_contacts) in ROBOTS.items():
+        model = RobotModel.from_file(robot_urdf(path))
+        tree = Tree(robot_urdf(path).read_text())
+        for count in (2, 4):
+            contacts = all_contacts[:count]
+            q, v, names, positions, velocities = inputs(model)
+            floor = floor_us(model, q, v, contacts)
+            core = core_us(model, q, v, names, positions, velocities, contacts)
+            seed = seed_us(model, q, v, contacts, tree)
+            node, growth = node_us(robot_urdf(path), q, v, names, positions, velocities,
+                                   contacts, updates=100_000 if robot == 'talos' and count == 2
+                                   else 2_000)
+            entry = {'floor_us': floor, 'core_us': core, 'node_us': node, 'seed_us': seed,
+                     'core/floor': core / floor, 'node/floor': node / floor,
+                     'seed/core': seed / core}
+            if robot == 'talos' and count == 2:
+                entry['rss_growth_mb_100k'] = growth
+            report[f'{robot} {count} contacts'] = entry
+            rows.append((f'{robot} {count}c', floor, core, node, seed))
+    report['scaling_us_per_link'] = scaling(rng)
+    print(f'{"case":<12}{"floor us":>10}{"core us":>10}{"core/fl":>9}{"node us":>10}'
+          f'{"node/fl":>9}{"seed us":>10}{"seed/core":>11}')
+    for name, floor, core, node, seed in rows:
+        print(f'{name:<12}{floor:>10.1f}{core:>10.1f}{core / floor:>9.2f}{node:>10.1f}'
+              f'{node / floor:>9.2f}{seed:>10.0f}{seed / core:>11.0f}')
+    per_link = report['scaling_us_per_link']
+    print('scaling, core us per link: ' + '  '.join(f'{k}: {v:.2f}' for k, v in per_link.items())
+          + f'   600/100 = {per_link[600] / per_link[100]:.2f}')
+    print(f'node RSS growth over 100k updates (talos, 2 contacts): '
+          f'{report["talos 2 contacts"]["rss_growth_mb_100k"]:.2f} MB')
+    out = HERE / 'results' / 'bench.json'
+    out.parent.mkdir(exist_ok=True)
+    out.write_text(json.dumps(report, indent=2))
+    print(f'written {out}')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
