@@ -14,6 +14,7 @@ import numpy as np
 import pinocchio as pin
 
 from wbk_ros.core import RobotModel
+from wbk_ros.core.model import JointKind
 
 STEP_PERIOD = 0.8
 """Seconds per step; the stance foot alternates every step."""
@@ -109,7 +110,7 @@ class SteppingGait:
         q = pin.neutral(self.model.pin_model)
         for name, value in zip(self.joint_names, joint_positions):
             slot = self.model.joint_slots[name]
-            if slot.kind.value == 2:
+            if slot.kind is JointKind.UNBOUNDED:
                 q[slot.idx_q:slot.idx_q + 2] = (math.cos(value), math.sin(value))
             else:
                 q[slot.idx_q] = value
