@@ -27,11 +27,9 @@ class StatusMonitor(Node):
         self.create_subscription(PoseArray, f'{target}/link_poses', self._on_poses, 10)
         self.create_subscription(
             Float64MultiArray, f'{target}/contact_residual', self._on_residual, 10)
-        self.create_timer(0.5, self._print, clock=Clock(clock_type=ClockType.STEADY_TIME))
-        self.last_print_ns = self._steady_ns()
-
-    def _steady_ns(self) -> int:
-        return Clock(clock_type=ClockType.STEADY_TIME).now().nanoseconds
+        self.steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(0.5, self._print, clock=self.steady)
+        self.last_print_ns = self.steady.now().nanoseconds
 
     def _on_poses(self, msg: PoseArray) -> None:
         self.count += 1
@@ -42,7 +40,7 @@ class StatusMonitor(Node):
         self.residual = np.linalg.norm(np.asarray(msg.data).reshape(-1, max(rows, 1)), axis=1)
 
     def _print(self) -> None:
-        now = self._steady_ns()
+        now = self.steady.now().nanoseconds
         rate = self.count / ((now - self.last_print_ns) * 1e-9)
         latency = np.median(self.latencies) * 1e-6 if self.latencies else float('nan')
         contacts = '  '.join(f'c{i} {norm:.2e} m/s' for i, norm in enumerate(self.residual))

@@ -13,8 +13,7 @@ import math
 import numpy as np
 import pinocchio as pin
 
-from wbk_ros.core import RobotModel
-from wbk_ros.core.model import JointKind
+from wbk_ros.core import RobotModel, RobotState
 
 STEP_PERIOD = 0.8
 """Seconds per step; the stance foot alternates every step."""
@@ -51,6 +50,7 @@ class SteppingGait:
         self.model = model
         self.joint_names = model.joint_names
         self._data = model.pin_model.createData()
+        self._state = RobotState(model)
         self._index = {name: i for i, name in enumerate(self.joint_names)}
         self._sole_ids = {side: model.frame_id(f'{side}_sole') for side in 'lr'}
         q_rest, _ = self._joints(0.0)
@@ -106,15 +106,9 @@ class SteppingGait:
         return position, velocity
 
     def _to_q(self, joint_positions: np.ndarray) -> np.ndarray:
-        """Joint part of Pinocchio's q (continuous joints as cos, sin)."""
-        q = pin.neutral(self.model.pin_model)
-        for name, value in zip(self.joint_names, joint_positions):
-            slot = self.model.joint_slots[name]
-            if slot.kind is JointKind.UNBOUNDED:
-                q[slot.idx_q:slot.idx_q + 2] = (math.cos(value), math.sin(value))
-            else:
-                q[slot.idx_q] = value
-        return q[7:]
+        """Joint part of Pinocchio's q (continuous joints as cos, sin), assembled by the core."""
+        self._state.set_joints(self.joint_names, joint_positions)
+        return self._state.q[7:].copy()
 
     def _base_M_soles(self, joint_positions: np.ndarray) -> dict:
         q = np.concatenate([[0, 0, 0, 0, 0, 0, 1], self._to_q(joint_positions)])
