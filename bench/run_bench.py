@@ -72,14 +72,14 @@ def floor_us(model, q, v, contacts) -> float:
 
 
 def core_us(model, q, v, names, positions, velocities, contacts) -> float:
+    """Core update from a JointState as rclpy delivers it; the base comes from odometry once."""
     state = RobotState(model)
     kinematics = WholeBodyKinematics(model, contact_frames=contacts)
-    position, orientation, linear, angular = q[:3], q[3:7], v[:3], v[3:6]
-    positions, velocities = positions.tolist(), velocities.tolist()
+    state.set_base(q[:3].tolist(), q[3:7].tolist(), v[:3].tolist(), v[3:6].tolist())
+    msg = joint_state(names, positions, velocities)
 
     def run():
-        state.set_base(position, orientation, linear, angular)
-        state.set_joints(names, positions, velocities)
+        state.set_joints(msg.name, msg.position, msg.velocity)
         k = kinematics.update(state.q, state.v)
         k.link_poses()
         k.contact_residual()

@@ -6,7 +6,13 @@ from array import array
 from typing import Sequence
 
 from builtin_interfaces.msg import Time
-from geometry_msgs.msg import Pose, PoseArray, TwistStamped
+from geometry_msgs.msg import (
+    PointStamped,
+    Pose,
+    PoseArray,
+    TwistStamped,
+    Vector3Stamped,
+)
 from nav_msgs.msg import Odometry
 import numpy as np
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String
@@ -38,6 +44,16 @@ def fill_pose_array(msg: PoseArray, poses: np.ndarray) -> None:
         position, orientation = pose.position, pose.orientation
         position.x, position.y, position.z = row[0], row[1], row[2]
         orientation.x, orientation.y, orientation.z, orientation.w = row[3], row[4], row[5], row[6]
+
+
+def fill_point(msg: PointStamped, point: np.ndarray) -> None:
+    """Write a 3-vector into a PointStamped."""
+    msg.point.x, msg.point.y, msg.point.z = point.tolist()
+
+
+def fill_vector(msg: Vector3Stamped, vector: np.ndarray) -> None:
+    """Write a 3-vector into a Vector3Stamped."""
+    msg.vector.x, msg.vector.y, msg.vector.z = vector.tolist()
 
 
 def fill_twist(msg: TwistStamped, twist: np.ndarray) -> None:

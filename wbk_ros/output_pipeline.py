@@ -1,6 +1,6 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Everything built per model: held state, kinematics, prebuilt messages, contact publishers."""
+"""Everything built per model: held state, kinematics, serialized outputs, contact publishers."""
 
 from typing import Optional
 
@@ -11,11 +11,12 @@ from rclpy.node import Node
 from wbk_ros import conversions
 from wbk_ros.core import FrameError, RobotModel, RobotState, WholeBodyKinematics
 from wbk_ros.parameters import NodeConfig
+from wbk_ros.serialized_message import FramedMessage, SerializedMessage
 from wbk_ros.topic_names import contact_twist_topic
 
 
 class OutputPipeline:
-    """Turns the held state into the node's output messages, reusing them every update."""
+    """Turns the held state into the node's output messages, patching their bytes every update."""
 
     def __init__(self, node: Node, model: RobotModel, config: NodeConfig):
         self.check_frames(model, config)
@@ -25,19 +26,27 @@ class OutputPipeline:
         self.kinematics = WholeBodyKinematics(
             model, config.links or None, config.contact_frames, config.contact_model,
             config.reference_frame)
-        contacts, rows = len(config.contact_frames), self.kinematics.contact_rows
-        self.msg_poses = conversions.pose_array(len(self.kinematics.link_names))
-        self.msg_com = PointStamped()
-        self.msg_com_velocity = Vector3Stamped()
-        self.msg_residual = conversions.labelled_array(('contact', 'component'), (contacts, rows))
-        self.msg_jacobian = conversions.labelled_array(
-            ('row', 'column'), (contacts * rows, model.nv))
-        self.msg_twists = [TwistStamped() for _ in config.contact_frames]
-        self.twist_frame_is_contact = config.reference_frame == 'LOCAL'
+        links, contacts = len(self.kinematics.link_names), len(config.contact_frames)
+        rows = self.kinematics.contact_rows
+        self.poses = FramedMessage(lambda: conversions.pose_array(links),
+                                   conversions.fill_pose_array, (links, 7))
+        self.com = FramedMessage(PointStamped, conversions.fill_point, (3,))
+        self.com_velocity = FramedMessage(Vector3Stamped, conversions.fill_vector, (3,))
+        self.residual = SerializedMessage(
+            conversions.labelled_array(('contact', 'component'), (contacts, rows)),
+            conversions.fill_array, (contacts, rows))
+        self.jacobian = SerializedMessage(
+            conversions.labelled_array(('row', 'column'), (contacts * rows, model.nv)),
+            conversions.fill_array, (contacts * rows, model.nv))
+        self.twists = [FramedMessage(TwistStamped, conversions.fill_twist, (6,))
+                       for _ in config.contact_frames]
+        self.twist_frames = (tuple(config.contact_frames) if config.reference_frame == 'LOCAL'
+                             else (None,) * contacts)
+        """Header frame_id of each contact twist; None means the world frame."""
         self.pub_twists = [node.create_publisher(TwistStamped, contact_twist_topic(frame), 10)
                            for frame in config.contact_frames]
-        self.residual_norms: Optional[np.ndarray] = None
-        """Per-contact norm of J_c v at the last update; None when it had no velocities."""
+        self.has_residual = False
+        """The last update had velocities, so `residual` holds its J_c v."""
 
     @staticmethod
     def check_frames(model: RobotModel, config: NodeConfig) -> None:
@@ -53,44 +62,45 @@ class OutputPipeline:
                 except FrameError as error:
                     raise FrameError(f'parameter "{parameter}": {error}') from None
 
+    @property
+    def residual_norms(self) -> Optional[np.ndarray]:
+        """Per-contact norm of J_c v at the last update; None when it had no velocities."""
+        return np.linalg.norm(self.residual.values, axis=1) if self.has_residual else None
+
     def publish(self, stamp, world_frame: str, with_jacobian: bool) -> None:
         """Compute the kinematics of the held state and publish every output."""
         node, state = self.node, self.state
         k = self.kinematics.update(state.q, state.v if state.has_velocity else None)
-        poses = self.msg_poses
-        poses.header.stamp, poses.header.frame_id = stamp, world_frame
-        conversions.fill_pose_array(poses, k.link_poses())
-        node.pub_poses.publish(poses)
-        com = self.msg_com
-        com.header.stamp, com.header.frame_id = stamp, world_frame
-        com.point.x, com.point.y, com.point.z = k.com().tolist()
-        node.pub_com.publish(com)
+        sec, nanosec = stamp.sec, stamp.nanosec
+        poses = self.poses.framed(world_frame)
+        poses.set_stamp(sec, nanosec)
+        poses.values[:] = k.link_poses()
+        node.pub_poses.publish(poses.serialized())
+        com = self.com.framed(world_frame)
+        com.set_stamp(sec, nanosec)
+        com.values[:] = k.com()
+        node.pub_com.publish(com.serialized())
         if with_jacobian:
-            conversions.fill_array(self.msg_jacobian, k.contact_jacobian())
-            node.pub_jacobian.publish(self.msg_jacobian)
-        if not k.has_velocity:
-            self.residual_norms = None
-            return
-        self._publish_velocities(k, stamp, world_frame)
+            self.jacobian.values[:] = k.contact_jacobian()
+            node.pub_jacobian.publish(self.jacobian.serialized())
+        self.has_residual = k.has_velocity
+        if k.has_velocity:
+            self._publish_velocities(k, sec, nanosec, world_frame)
 
-    def _publish_velocities(self, k, stamp, world_frame: str) -> None:
+    def _publish_velocities(self, k, sec: int, nanosec: int, world_frame: str) -> None:
         node = self.node
-        velocity = self.msg_com_velocity
-        velocity.header.stamp, velocity.header.frame_id = stamp, world_frame
-        velocity.vector.x, velocity.vector.y, velocity.vector.z = k.com_velocity().tolist()
-        node.pub_com_velocity.publish(velocity)
-        residual = k.contact_residual()
-        conversions.fill_array(self.msg_residual, residual)
-        node.pub_residual.publish(self.msg_residual)
-        twists = k.contact_velocities()
-        for frame, msg, publisher, twist in zip(
-                self.config.contact_frames, self.msg_twists, self.pub_twists, twists):
-            msg.header.stamp = stamp
-            msg.header.frame_id = frame if self.twist_frame_is_contact else world_frame
-            conversions.fill_twist(msg, twist)
-            publisher.publish(msg)
-        rows = self.kinematics.contact_rows
-        self.residual_norms = np.linalg.norm(residual.reshape(-1, rows), axis=1)
+        velocity = self.com_velocity.framed(world_frame)
+        velocity.set_stamp(sec, nanosec)
+        velocity.values[:] = k.com_velocity()
+        node.pub_com_velocity.publish(velocity.serialized())
+        self.residual.values.reshape(-1)[:] = k.contact_residual()
+        node.pub_residual.publish(self.residual.serialized())
+        for frame, message, publisher, twist in zip(
+                self.twist_frames, self.twists, self.pub_twists, k.contact_velocities()):
+            serialized = message.framed(frame or world_frame)
+            serialized.set_stamp(sec, nanosec)
+            serialized.values[:] = twist
+            publisher.publish(serialized.serialized())
 
     def destroy(self) -> None:
         """Remove the per-contact publishers."""

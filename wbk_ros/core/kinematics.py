@@ -8,6 +8,7 @@ import numpy as np
 import pinocchio as pin
 
 from wbk_ros.core.errors import FrameError, StaleKinematicsError, VelocityUnknownError
+from wbk_ros.core.frame_poses import FramePoseReader
 from wbk_ros.core.model import RobotModel
 from wbk_ros.core.reference_frames import (
     ContactModel,
@@ -36,16 +37,20 @@ class WholeBodyKinematics:
         self._link_ids = [_frame_id(model, name, 'link') for name in self.link_names]
         self._contact_ids = [_frame_id(model, name, 'contact frame')
                              for name in self.contact_frames]
-        rows = self.contact_model.rows
-        # Hot path: placements are read through references cached once (data.oMf never
-        # reallocates), into buffers allocated once.
-        self._placements = [self.data.oMf[i] for i in self._link_ids]
-        self._poses = np.zeros((len(self._link_ids), 7))
-        self._contact_jacobian = np.zeros((rows * len(self._contact_ids), model.nv))
-        self._contact_residual = np.zeros(rows * len(self._contact_ids))
-        self._contact_velocities = np.zeros((len(self._contact_ids), 6))
-        self._com = np.zeros(3)
-        self._com_velocity = np.zeros(3)
+        self._poses = FramePoseReader(self.data, self._link_ids)
+        self._jacobians: list = []
+        """The 6 x nv Jacobian of each contact frame at the last update."""
+        rows, contacts = self.contact_model.rows, len(self._contact_ids)
+        self._velocities = np.zeros((contacts, 6))
+        self._constraint_rows = np.array(
+            [6 * k + r for k in range(contacts) for r in range(rows)], dtype=np.intp)
+        """Entries of the flattened contact velocities that are constraint rows."""
+        self._residual = (self._velocities.reshape(-1) if rows == 6
+                          else np.zeros(rows * contacts))
+        self._views = {name: _read_only(array) for name, array in (
+            ('poses', self._poses.poses), ('velocities', self._velocities),
+            ('residual', self._residual))}
+        """Read-only views handed out by Kinematics, made once."""
         self._generation = 0
 
     @property
@@ -55,46 +60,33 @@ class WholeBodyKinematics:
 
     def update(self, q: np.ndarray, v: Optional[np.ndarray] = None) -> 'Kinematics':
         """Compute the kinematics of configuration q and, if given, velocity v."""
-        model, data = self.model.pin_model, self.data
+        model, data, frame = self.model.pin_model, self.data, self.reference_frame
         if v is None:
             pin.forwardKinematics(model, data, q)
         else:
             pin.forwardKinematics(model, data, q, v)
         pin.updateFramePlacements(model, data)
         pin.computeJointJacobians(model, data)
-        level = pin.KinematicLevel.POSITION if v is None else pin.KinematicLevel.VELOCITY
-        self._com[:] = pin.centerOfMass(model, data, level, False)
+        self._poses.read()
+        self._jacobians = [pin.getFrameJacobian(model, data, frame_id, frame)
+                           for frame_id in self._contact_ids]
         if v is not None:
-            self._com_velocity[:] = data.vcom[0]
-        self._read_poses()
-        self._read_contacts(v is not None)
+            for jacobian, velocity in zip(self._jacobians, self._velocities):
+                np.dot(jacobian, v, velocity)
+            if self._residual.base is None:
+                self._velocities.reshape(-1).take(self._constraint_rows, 0, self._residual,
+                                                  'clip')
         self._generation += 1
         return Kinematics(self, self._generation, v is not None)
-
-    def _read_poses(self) -> None:
-        poses = self._poses
-        for row, placement in enumerate(self._placements):
-            poses[row] = pin.SE3ToXYZQUATtuple(placement)
-
-    def _read_contacts(self, with_velocity: bool) -> None:
-        model, data, rows, frame = self.model.pin_model, self.data, self.contact_rows, \
-            self.reference_frame
-        for k, frame_id in enumerate(self._contact_ids):
-            block = slice(rows * k, rows * (k + 1))
-            jacobian = pin.getFrameJacobian(model, data, frame_id, frame)
-            self._contact_jacobian[block] = jacobian[:rows]
-            if with_velocity:
-                velocity = pin.getFrameVelocity(model, data, frame_id, frame).vector
-                self._contact_velocities[k] = velocity
-                self._contact_residual[block] = velocity[:rows]
 
 
 class Kinematics:
     """
     Kinematics that are up to date for one state; valid until the next update.
 
-    Arrays returned are read-only views of numpy buffers the next update overwrites: copy to
-    keep. They never point into Pinocchio's memory, so they stay valid after their owner is gone.
+    Arrays returned are copies or read-only views of numpy buffers the next update overwrites:
+    copy to keep. They never point into Pinocchio's memory, so they stay valid after their owner
+    is gone. Derived quantities (CoM, the stacked J_c) are computed when asked for.
     """
 
     def __init__(self, owner: WholeBodyKinematics, generation: int, has_velocity: bool):
@@ -114,7 +106,7 @@ class Kinematics:
 
     def link_poses(self) -> np.ndarray:
         """(N, 7) world poses [x y z qx qy qz qw] of the selected links, in link_names order."""
-        return _read_only(self._check()._poses)
+        return self._check()._views['poses']
 
     def frame_placement(self, name: str) -> pin.SE3:
         """World placement `world_M_frame` of any frame (a copy)."""
@@ -132,29 +124,36 @@ class Kinematics:
 
     def contact_jacobian(self) -> np.ndarray:
         """Stacked contact Jacobian J_c: rows-per-contact x nv blocks in contact_frames order."""
-        return _read_only(self._check()._contact_jacobian)
+        owner = self._check()
+        rows = owner.contact_rows
+        if not owner._jacobians:
+            return np.zeros((0, owner.model.nv))
+        return np.vstack([jacobian[:rows] for jacobian in owner._jacobians])
 
     def contact_residual(self) -> np.ndarray:
         """Stacked J_c v: each contact frame's velocity, zero under rigid contact."""
         owner = self._check()
         self._require_velocity('contact residual')
-        return _read_only(owner._contact_residual)
+        return owner._views['residual']
 
     def contact_velocities(self) -> np.ndarray:
         """(n_contacts, 6) twists [linear; angular] of the contact frames in reference_frame."""
         owner = self._check()
         self._require_velocity('contact velocity')
-        return _read_only(owner._contact_velocities)
+        return owner._views['velocities']
 
     def com(self) -> np.ndarray:
         """Center of mass position [m] in the world frame."""
-        return _read_only(self._check()._com)
+        owner = self._check()
+        model = owner.model.pin_model
+        return pin.centerOfMass(model, owner.data, pin.KinematicLevel.POSITION, False).copy()
 
     def com_velocity(self) -> np.ndarray:
         """Center of mass velocity [m/s] in the world frame."""
         owner = self._check()
         self._require_velocity('CoM velocity')
-        return _read_only(owner._com_velocity)
+        pin.centerOfMass(owner.model.pin_model, owner.data, pin.KinematicLevel.VELOCITY, False)
+        return owner.data.vcom[0].copy()
 
 
 def _frame_id(model: RobotModel, name: str, role: str) -> int:

@@ -3,6 +3,7 @@
 """The held robot state (q, v), assembled by name from base odometry and joint messages."""
 
 from dataclasses import dataclass
+import math
 from typing import Optional, Sequence
 
 import numpy as np
@@ -34,18 +35,23 @@ class JointUpdate:
     """Names of mimic joints (ignored: they follow their leader)."""
 
 
+Index = 'slice | np.ndarray'
+"""Positions in an array: a slice where they run contiguously (cheaper to index), else indices."""
+
+
 @dataclass(frozen=True)
 class _NameLayout:
     """Precomputed index maps from one message name list into q, v and the known-flags."""
 
     size: int
-    msg_scalar: np.ndarray
-    q_scalar: np.ndarray
-    msg_unbounded: np.ndarray
-    q_cos: np.ndarray
-    msg_all: np.ndarray
-    v_all: np.ndarray
-    slots: np.ndarray
+    msg_scalar: Index
+    q_scalar: Index
+    msg_unbounded: Optional[np.ndarray]
+    """None when the message names no continuous joint."""
+    q_cos: Optional[np.ndarray]
+    msg_all: Index
+    v_all: Index
+    slots: Index
     update: JointUpdate
 
 
@@ -103,20 +109,21 @@ class RobotState:
         """
         if not self.model.floating_base:
             raise ConfigError(f'model "{self.model.name}" has a fixed base; it takes no odometry')
-        pose = np.array([*position, *orientation], dtype=float)
-        twist = np.array([*linear, *angular], dtype=float)
-        if pose.shape != (7,) or twist.shape != (6,):
+        pose = (*position, *orientation)
+        twist = (*linear, *angular)
+        if len(pose) != 7 or len(twist) != 6:
             raise LengthMismatchError('base pose needs 3 + 4 values and twist 3 + 3')
-        if not (np.isfinite(pose).all() and np.isfinite(twist).all()):
+        if not all(map(math.isfinite, pose + twist)):
             raise NonFiniteError('base pose or twist contains NaN or Inf')
-        pose[3:7] = _unit_quaternion(pose[3:7])
+        quaternion = _unit_quaternion(pose[3:])
         if self._base_is_root:
-            self.q[0:7] = pose
+            self.q[0:3] = pose[:3]
+            self.q[3:7] = quaternion
             self.v[0:6] = twist
         else:
-            world_M_root = pin.XYZQUATToSE3(pose) * self._base_M_root
-            self.q[0:7] = pin.SE3ToXYZQUAT(world_M_root)
-            self.v[0:6] = self._base_twist_to_root @ twist
+            world_M_base = pin.XYZQUATToSE3(np.array([*pose[:3], *quaternion]))
+            self.q[0:7] = pin.SE3ToXYZQUAT(world_M_base * self._base_M_root)
+            self.v[0:6] = self._base_twist_to_root @ np.array(twist)
         self.base_known = True
 
     def set_joints(self, names: Sequence[str], positions: Sequence[float] = (),
@@ -130,11 +137,13 @@ class RobotState:
         layout = self._layout(names)
         pos = _values(positions, layout.size, 'position')
         vel = _values(velocities, layout.size, 'velocity')
+        q = self.q
         if pos is not None:
-            self.q[layout.q_scalar] = pos[layout.msg_scalar]
-            angles = pos[layout.msg_unbounded]
-            self.q[layout.q_cos] = np.cos(angles)
-            self.q[layout.q_cos + 1] = np.sin(angles)
+            q[layout.q_scalar] = pos[layout.msg_scalar]
+            if layout.q_cos is not None:
+                angles = pos[layout.msg_unbounded]
+                q[layout.q_cos] = np.cos(angles)
+                q[layout.q_cos + 1] = np.sin(angles)
             self._position_known[layout.slots] = True
         if vel is not None:
             self.v[layout.v_all] = vel[layout.msg_all]
@@ -170,13 +179,19 @@ class RobotState:
             v_all.append(slot.idx_v)
             slot_ids.append(self._slot_index[name])
 
-        def index(values: list) -> np.ndarray:
-            return np.array(values, dtype=np.intp)
-
         return _NameLayout(
-            len(names), index(msg_scalar), index(q_scalar), index(msg_unbounded), index(q_cos),
-            index(msg_all), index(v_all), index(slot_ids),
+            len(names), _index(msg_scalar), _index(q_scalar),
+            np.array(msg_unbounded, dtype=np.intp) if msg_unbounded else None,
+            np.array(q_cos, dtype=np.intp) if q_cos else None,
+            _index(msg_all), _index(v_all), _index(slot_ids),
             JointUpdate(tuple(unknown), tuple(mimic)))
+
+
+def _index(positions: list) -> Index:
+    """Return a slice for a contiguous ascending run of positions, else an index array."""
+    if positions and positions == list(range(positions[0], positions[0] + len(positions))):
+        return slice(positions[0], positions[0] + len(positions))
+    return np.array(positions, dtype=np.intp)
 
 
 def _values(values: Sequence[float], size: int, what: str) -> Optional[np.ndarray]:
@@ -191,11 +206,11 @@ def _values(values: Sequence[float], size: int, what: str) -> Optional[np.ndarra
     return array
 
 
-def _unit_quaternion(quaternion: np.ndarray) -> np.ndarray:
+def _unit_quaternion(quaternion: tuple) -> tuple:
     """Normalize a quaternion that is within tolerance of unit norm; refuse others."""
-    norm = float(np.linalg.norm(quaternion))
+    norm = math.hypot(*quaternion)
     if norm < ZERO_NORM:
         raise ZeroQuaternionError('orientation quaternion has zero norm')
     if abs(norm - 1.0) >= QUATERNION_NORM_TOLERANCE:
         raise NonUnitQuaternionError(f'orientation quaternion has norm {norm:.6g}, not 1')
-    return quaternion / norm
+    return tuple(value / norm for value in quaternion)

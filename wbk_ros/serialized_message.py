@@ -1,0 +1,144 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Output messages kept serialized: written once as CDR, then only their numbers are patched.
+
+rclpy spends ~100 us turning a 60-pose PoseArray into CDR on every publish; the bytes of every
+output of the node differ between updates only in the header stamp and in one trailing block of
+float64 values (poses, point, vector, twist, array data). `SerializedMessage` lays the bytes out
+once, checks them by deserializing with rclpy, and then writes new values straight into them, so
+`publish()` hands rclpy finished bytes. Alignment padding is zero (rclpy leaves it as whatever
+its buffer held).
+"""
+
+import struct
+from typing import Callable, Optional
+
+from geometry_msgs.msg import PointStamped, PoseArray, TwistStamped, Vector3Stamped
+import numpy as np
+from rclpy.serialization import deserialize_message, serialize_message
+from std_msgs.msg import Float64MultiArray
+
+CDR_LITTLE_ENDIAN = b'\x00\x01\x00\x00'
+"""Encapsulation header of a plain little-endian CDR payload; alignment counts after it."""
+STAMP_OFFSET = len(CDR_LITTLE_ENDIAN)
+"""A std_msgs/Header, and so its stamp, starts the payload of every stamped message."""
+STAMP = struct.Struct('<iI')
+"""builtin_interfaces/Time: int32 sec, uint32 nanosec."""
+UINT32 = struct.Struct('<I')
+MARKER_STAMP = (0x1A2B3C4D, 0x05060708)
+
+
+class LayoutError(RuntimeError):
+    """The bytes laid out for a message do not deserialize to that message."""
+
+
+class CdrWriter:
+    """Appends little-endian CDR primitives, aligned as CDR requires, padding with zeros."""
+
+    def __init__(self):
+        self.data = bytearray(CDR_LITTLE_ENDIAN)
+
+    def _align(self, size: int) -> None:
+        self.data += bytes(-(len(self.data) - STAMP_OFFSET) % size)
+
+    def uint32(self, value: int) -> None:
+        """Append an unsigned 32-bit integer."""
+        self._align(4)
+        self.data += UINT32.pack(value)
+
+    def string(self, text: str) -> None:
+        """Append a string: UTF-8 length with the NUL, bytes, NUL; cut at a NUL, as rclpy does."""
+        encoded = text.split('\x00', 1)[0].encode()
+        self.uint32(len(encoded) + 1)
+        self.data += encoded + b'\x00'
+
+    def header(self, msg) -> None:
+        """Append a std_msgs/Header."""
+        self._align(4)
+        self.data += STAMP.pack(msg.header.stamp.sec, msg.header.stamp.nanosec)
+        self.string(msg.header.frame_id)
+
+    def float64s(self, count: int) -> int:
+        """Append zeroed float64s, aligned when there are any; return where the first is."""
+        if count:
+            self._align(8)
+        offset = len(self.data)
+        self.data += bytes(8 * count)
+        return offset
+
+
+def _labelled_array_fields(writer: CdrWriter, msg: Float64MultiArray) -> None:
+    writer.uint32(len(msg.layout.dim))
+    for dim in msg.layout.dim:
+        writer.string(dim.label)
+        writer.uint32(dim.size)
+        writer.uint32(dim.stride)
+    writer.uint32(msg.layout.data_offset)
+    writer.uint32(len(msg.data))
+
+
+LEADING_FIELDS = {
+    PoseArray: lambda writer, msg: (writer.header(msg), writer.uint32(len(msg.poses))),
+    PointStamped: CdrWriter.header,
+    Vector3Stamped: CdrWriter.header,
+    TwistStamped: CdrWriter.header,
+    Float64MultiArray: _labelled_array_fields,
+}
+"""What precedes the trailing float64 block, per message type (the sequence length included)."""
+
+
+class SerializedMessage:
+    """The CDR bytes of one message whose stamp and trailing float64 values can be rewritten."""
+
+    def __init__(self, prototype, fill: Callable[[object, np.ndarray], None], shape: tuple):
+        """
+        Lay out `prototype` as CDR, its last fields being float64s of `shape` set by `fill`.
+
+        The bytes are checked once: filled with marker values, rclpy must read them back as it
+        reads its own serialization of `prototype` filled with the same values, or LayoutError
+        is raised.
+        """
+        markers = np.pi * np.arange(1, int(np.prod(shape)) + 1).reshape(shape)
+        fill(prototype, markers)
+        if hasattr(prototype, 'header'):
+            prototype.header.stamp.sec, prototype.header.stamp.nanosec = MARKER_STAMP
+        writer = CdrWriter()
+        LEADING_FIELDS[type(prototype)](writer, prototype)
+        offset = writer.float64s(markers.size)
+        self.buffer = writer.data
+        self.values = np.frombuffer(
+            self.buffer, dtype='<f8', count=markers.size, offset=offset).reshape(shape)
+        """Writable view, of `shape`, of the trailing float64 values inside `buffer`."""
+        self.values[:] = markers
+        msg_type = type(prototype)
+        if (deserialize_message(self.serialized(), msg_type)
+                != deserialize_message(serialize_message(prototype), msg_type)):
+            raise LayoutError(f'{type(prototype).__name__} laid out as CDR does not read back')
+
+    def set_stamp(self, sec: int, nanosec: int) -> None:
+        """Write the header stamp (stamped messages only)."""
+        STAMP.pack_into(self.buffer, STAMP_OFFSET, sec, nanosec)
+
+    def serialized(self) -> bytes:
+        """Return the message's CDR bytes."""
+        return bytes(self.buffer)
+
+
+class FramedMessage:
+    """A SerializedMessage per header frame_id, made when a frame_id is first used."""
+
+    def __init__(self, build: Callable[[], object], fill: Callable[[object, np.ndarray], None],
+                 shape: tuple):
+        self._build, self._fill, self._shape = build, fill, shape
+        self._frame_id: Optional[str] = None
+        self.message: Optional[SerializedMessage] = None
+
+    def framed(self, frame_id: str) -> SerializedMessage:
+        """Return the serialized message with `frame_id` in its header."""
+        if frame_id != self._frame_id:
+            prototype = self._build()
+            prototype.header.frame_id = frame_id
+            self.message = SerializedMessage(prototype, self._fill, self._shape)
+            self._frame_id = frame_id
+        return self.message
