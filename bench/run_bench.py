@@ -105,13 +105,14 @@ def seed_us(model, q, v, contacts, tree) -> tuple:
 def node_us(model_path, q, v, names, positions, velocities, contacts, updates: int) -> tuple:
     """Node update per call of the JointState callback, and RSS growth over many updates."""
     import rclpy
+    from rclpy.serialization import serialize_message
     from rclpy.parameter import Parameter
     from wbk_ros.node import WbkNode
     rclpy.init()
     node = WbkNode(parameter_overrides=[Parameter('urdf_path', value=str(model_path)),
                                         Parameter('contact_frames', value=contacts)])
-    node._on_odometry(odometry(q[:7], v[:6], 'base_link'))
-    msg = joint_state(names, positions, velocities)
+    node._on_odometry(serialize_message(odometry(q[:7], v[:6], 'base_link')))
+    msg = serialize_message(joint_state(names, positions, velocities))
     per_update = median_us(lambda: node._on_joint_state(msg))
     for _ in range(1000):
         node._on_joint_state(msg)

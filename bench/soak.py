@@ -17,6 +17,7 @@ def main() -> int:
     parser.add_argument('--updates', type=int, default=1_000_000)
     options = parser.parse_args()
     import rclpy
+    from rclpy.serialization import serialize_message
     from rclpy.parameter import Parameter
     from wbk_ros.node import WbkNode
     path, _, contacts = ROBOTS['talos']
@@ -25,8 +26,8 @@ def main() -> int:
     rclpy.init()
     node = WbkNode(parameter_overrides=[Parameter('urdf_path', value=str(robot_urdf(path))),
                                         Parameter('contact_frames', value=contacts[:2])])
-    node._on_odometry(odometry(q[:7], v[:6], 'base_link'))
-    msg = joint_state(names, positions, velocities)
+    node._on_odometry(serialize_message(odometry(q[:7], v[:6], 'base_link')))
+    msg = serialize_message(joint_state(names, positions, velocities))
     for _ in range(1000):
         node._on_joint_state(msg)
     start = rss_mb()

@@ -135,7 +135,7 @@ def test_a_message_whose_values_are_not_last_is_refused():
 
 
 class Recorder:
-    """Stands in for a publisher and keeps what it was given."""
+    """Stands in for a publisher's raw send and keeps what it was given."""
 
     def __init__(self):
         self.payloads = []
@@ -157,15 +157,16 @@ def test_every_node_output_is_rclpy_serialization_of_the_same_message(talos, ref
         recorders = {name: Recorder() for name in
                      ('pub_poses', 'pub_com', 'pub_com_velocity', 'pub_residual', 'pub_jacobian')}
         for name, recorder in recorders.items():
-            setattr(node, name, recorder)
+            node.pipeline.send[name] = recorder.publish
         twist_recorders = [Recorder() for _ in contacts]
-        node.pipeline.pub_twists = twist_recorders
+        node.pipeline.send_twists = [recorder.publish for recorder in twist_recorders]
         q, v = random_state(talos, np.random.default_rng(5))
         names = list(talos.joint_names)
-        node._on_odometry(odometry(q[:7], v[:6], 'base_link', 3.25, frame='map'))
+        node._on_odometry(serialize_message(
+            odometry(q[:7], v[:6], 'base_link', 3.25, frame='map')))
         msg = joint_state(names, [q[talos.joint_slots[n].idx_q] for n in names],
                           [v[talos.joint_slots[n].idx_v] for n in names], 3.25)
-        node._on_joint_state(msg)
+        node._on_joint_state(serialize_message(msg))
         node.destroy_node()
     finally:
         rclpy.shutdown()

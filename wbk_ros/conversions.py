@@ -1,6 +1,6 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Message conversion, in one place: ROS messages in, numpy out; numpy in, messages out."""
+"""Message conversion: numpy into ROS messages, and message stamps into nanoseconds."""
 
 from array import array
 from typing import Sequence
@@ -13,7 +13,6 @@ from geometry_msgs.msg import (
     TwistStamped,
     Vector3Stamped,
 )
-from nav_msgs.msg import Odometry
 import numpy as np
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String
 import yaml
@@ -22,13 +21,6 @@ import yaml
 def stamp_ns(stamp: Time) -> int:
     """Return a message stamp in integer nanoseconds."""
     return stamp.sec * 1_000_000_000 + stamp.nanosec
-
-
-def odometry_base(msg: Odometry) -> tuple:
-    """Return (position, orientation xyzw, linear, angular); the twist is in child_frame_id."""
-    pose, twist = msg.pose.pose, msg.twist.twist
-    p, o, lin, ang = pose.position, pose.orientation, twist.linear, twist.angular
-    return (p.x, p.y, p.z), (o.x, o.y, o.z, o.w), (lin.x, lin.y, lin.z), (ang.x, ang.y, ang.z)
 
 
 def pose_array(count: int) -> PoseArray:

@@ -2,6 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """The node's health as a DiagnosticArray: model, inputs, contacts, compute."""
 
+import time
+
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
@@ -48,7 +50,7 @@ class DiagnosticsReport:
 
     def _inputs(self, period_s: float) -> tuple:
         node, health = self.node, self.node.health
-        now = node.get_clock().now().nanoseconds
+        now = time.monotonic_ns()
         values = {
             'joint_states rate [Hz]': f'{health.joint_states.take_rate(period_s):.1f}',
             'joint_states age [s]': f'{health.joint_states.age_s(now):.3f}',

@@ -19,6 +19,7 @@ class RateMeter:
     last_receipt_ns: int = 0
 
     def tick(self, now_ns: int) -> None:
+        """Count a message received at `now_ns` on the steady clock."""
         self.total += 1
         self._period_count += 1
         self.last_receipt_ns = now_ns

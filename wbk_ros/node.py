@@ -26,6 +26,7 @@ from wbk_ros.core import ConfigError, FrameError, ModelError, RobotModel, StateE
 from wbk_ros.diagnostics_report import DiagnosticsReport
 from wbk_ros.health import DurationStats, InputHealth
 from wbk_ros.output_pipeline import OutputPipeline
+from wbk_ros.serialized_inputs import JointStateReader, MalformedMessageError, read_odometry
 
 INPUT_QOS = QoSProfile(depth=10, history=HistoryPolicy.KEEP_LAST,
                        reliability=ReliabilityPolicy.BEST_EFFORT)
@@ -68,8 +69,10 @@ class WbkNode(Node):
         self.last_joint_stamp_ns: Optional[int] = None
         self.pending_stamp = None
         self._create_publishers()
-        self.create_subscription(Odometry, 'odom', self._on_odometry, INPUT_QOS)
-        self.create_subscription(JointState, 'joint_states', self._on_joint_state, INPUT_QOS)
+        self.joint_reader = JointStateReader()
+        self.create_subscription(Odometry, 'odom', self._on_odometry, INPUT_QOS, raw=True)
+        self.create_subscription(JointState, 'joint_states', self._on_joint_state, INPUT_QOS,
+                                 raw=True)
         self._load_model_at_start_up()
         self.add_on_set_parameters_callback(self._check_parameters)
         self.add_post_set_parameters_callback(self._apply_parameters)
@@ -139,41 +142,51 @@ class WbkNode(Node):
         self._use_model(model)
 
     @guarded
-    def _on_odometry(self, msg: Odometry) -> None:
-        self.health.odometry.tick(self._now_ns())
+    def _on_odometry(self, data: bytes) -> None:
+        self.health.odometry.tick(time.monotonic_ns())
         pipeline = self.pipeline
         if pipeline is None or not self.config.floating_base:
+            return
+        try:
+            msg = read_odometry(data)
+        except MalformedMessageError as error:
+            self._reject('malformed', f'odometry refused: {error}')
             return
         if msg.child_frame_id != pipeline.state.base_frame:
             self._reject('wrong_child_frame', f'odometry child_frame_id "{msg.child_frame_id}" '
                          f'is not the base frame "{pipeline.state.base_frame}"')
             return
         try:
-            pipeline.state.set_base(*conversions.odometry_base(msg))
+            pipeline.state.set_base(msg.position, msg.orientation, msg.linear, msg.angular)
         except StateError as error:
             self._reject(error.reason, f'odometry refused: {error}')
             return
-        self.odom_stamp_ns = conversions.stamp_ns(msg.header.stamp)
-        self.world_frame = self.config.world_frame or msg.header.frame_id or 'odom'
+        self.odom_stamp_ns = msg.sec * 1_000_000_000 + msg.nanosec
+        self.world_frame = self.config.world_frame or msg.frame_id or 'odom'
 
     @guarded
-    def _on_joint_state(self, msg: JointState) -> None:
-        self.health.joint_states.tick(self._now_ns())
+    def _on_joint_state(self, data: bytes) -> None:
+        self.health.joint_states.tick(time.monotonic_ns())
         pipeline = self.pipeline
         if pipeline is None:
             return
-        stamp = msg.header.stamp
-        if stamp.sec == 0 and stamp.nanosec == 0:
-            self.health.events['zero_stamp'] += 1
-            stamp = self.get_clock().now().to_msg()
         try:
-            update = pipeline.state.set_joints(msg.name, msg.position, msg.velocity)
+            msg = self.joint_reader.read(data)
+        except MalformedMessageError as error:
+            self._reject('malformed', f'joint state refused: {error}')
+            return
+        stamp = (msg.sec, msg.nanosec)
+        if stamp == (0, 0):
+            self.health.events['zero_stamp'] += 1
+            stamp = self.get_clock().now().seconds_nanoseconds()
+        try:
+            update = pipeline.state.set_joints(msg.names, msg.positions, msg.velocities)
         except StateError as error:
             self._reject(error.reason, f'joint state refused: {error}')
             return
         if update.unknown:
             self.health.note_unknown(update.unknown)
-        self._check_time(conversions.stamp_ns(stamp), pipeline)
+        self._check_time(stamp[0] * 1_000_000_000 + stamp[1], pipeline)
         if self.config.publish_rate > 0:
             self.pending_stamp = stamp
         elif self._ready(pipeline):
@@ -204,7 +217,7 @@ class WbkNode(Node):
             self.pending_stamp = None
             self._publish(pipeline, stamp)
 
-    def _publish(self, pipeline: OutputPipeline, stamp) -> None:
+    def _publish(self, pipeline: OutputPipeline, stamp: tuple) -> None:
         started = time.perf_counter()
         pipeline.publish(stamp, self.world_frame, self.config.publish_jacobians)
         self.compute.add(time.perf_counter() - started)
@@ -222,9 +235,6 @@ class WbkNode(Node):
     @guarded
     def _publish_diagnostics(self) -> None:
         self.pub_diagnostics.publish(self.report.build(DIAGNOSTICS_PERIOD))
-
-    def _now_ns(self) -> int:
-        return self.get_clock().now().nanoseconds
 
     def _set_rate_timer(self) -> None:
         if self.rate_timer is not None:

@@ -10,7 +10,12 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.impl.implementation_singleton import rclpy_implementation
 
 from wbk_ros.core import WbkError
-from wbk_ros.executors import DEFAULT_EXECUTOR, EXECUTORS, make_executor
+from wbk_ros.executors import (
+    DEFAULT_EXECUTOR,
+    EXECUTORS,
+    make_executor,
+    spin_until_shutdown,
+)
 from wbk_ros.node import WbkNode
 
 
@@ -31,7 +36,7 @@ def main(args: list = None) -> int:
         executor = make_executor(options.executor)
         node = WbkNode()
         executor.add_node(node)
-        executor.spin()
+        spin_until_shutdown(executor)
     except WbkError as error:
         rclpy.logging.get_logger('wbk').fatal(str(error))
         return 1

@@ -2,11 +2,12 @@
 # SPDX-License-Identifier: Apache-2.0
 """Everything built per model: held state, kinematics, serialized outputs, contact publishers."""
 
-from typing import Optional
+from typing import Callable, Optional
 
 from geometry_msgs.msg import PointStamped, TwistStamped, Vector3Stamped
 import numpy as np
 from rclpy.node import Node
+from rclpy.publisher import Publisher
 
 from wbk_ros import conversions
 from wbk_ros.core import FrameError, RobotModel, RobotState, WholeBodyKinematics
@@ -45,6 +46,9 @@ class OutputPipeline:
         """Header frame_id of each contact twist; None means the world frame."""
         self.pub_twists = [node.create_publisher(TwistStamped, contact_twist_topic(frame), 10)
                            for frame in config.contact_frames]
+        self.send = {name: raw_sender(getattr(node, name)) for name in (
+            'pub_poses', 'pub_com', 'pub_com_velocity', 'pub_residual', 'pub_jacobian')}
+        self.send_twists = [raw_sender(publisher) for publisher in self.pub_twists]
         self.has_residual = False
         """The last update had velocities, so `residual` holds its J_c v."""
 
@@ -67,43 +71,55 @@ class OutputPipeline:
         """Per-contact norm of J_c v at the last update; None when it had no velocities."""
         return np.linalg.norm(self.residual.values, axis=1) if self.has_residual else None
 
-    def publish(self, stamp, world_frame: str, with_jacobian: bool) -> None:
-        """Compute the kinematics of the held state and publish every output."""
-        node, state = self.node, self.state
+    def publish(self, stamp: tuple, world_frame: str, with_jacobian: bool) -> None:
+        """Compute the kinematics of the held state and publish every output, stamped (s, ns)."""
+        send, state = self.send, self.state
         k = self.kinematics.update(state.q, state.v if state.has_velocity else None)
-        sec, nanosec = stamp.sec, stamp.nanosec
+        sec, nanosec = stamp
         poses = self.poses.framed(world_frame)
         poses.set_stamp(sec, nanosec)
         poses.values[:] = k.link_poses()
-        node.pub_poses.publish(poses.serialized())
+        send['pub_poses'](poses.serialized())
         com = self.com.framed(world_frame)
         com.set_stamp(sec, nanosec)
         com.values[:] = k.com()
-        node.pub_com.publish(com.serialized())
+        send['pub_com'](com.serialized())
         if with_jacobian:
             self.jacobian.values[:] = k.contact_jacobian()
-            node.pub_jacobian.publish(self.jacobian.serialized())
+            send['pub_jacobian'](self.jacobian.serialized())
         self.has_residual = k.has_velocity
         if k.has_velocity:
             self._publish_velocities(k, sec, nanosec, world_frame)
 
     def _publish_velocities(self, k, sec: int, nanosec: int, world_frame: str) -> None:
-        node = self.node
+        send = self.send
         velocity = self.com_velocity.framed(world_frame)
         velocity.set_stamp(sec, nanosec)
         velocity.values[:] = k.com_velocity()
-        node.pub_com_velocity.publish(velocity.serialized())
+        send['pub_com_velocity'](velocity.serialized())
         self.residual.values.reshape(-1)[:] = k.contact_residual()
-        node.pub_residual.publish(self.residual.serialized())
-        for frame, message, publisher, twist in zip(
-                self.twist_frames, self.twists, self.pub_twists, k.contact_velocities()):
+        send['pub_residual'](self.residual.serialized())
+        for frame, message, send_twist, twist in zip(
+                self.twist_frames, self.twists, self.send_twists, k.contact_velocities()):
             serialized = message.framed(frame or world_frame)
             serialized.set_stamp(sec, nanosec)
             serialized.values[:] = twist
-            publisher.publish(serialized.serialized())
+            send_twist(serialized.serialized())
 
     def destroy(self) -> None:
         """Remove the per-contact publishers."""
         for publisher in self.pub_twists:
             self.node.destroy_publisher(publisher)
-        self.pub_twists = []
+        self.pub_twists, self.send_twists = [], []
+
+
+def raw_sender(publisher: Publisher) -> Callable[[bytes], None]:
+    """
+    Return the function that publishes CDR bytes on `publisher`, without rclpy's per-call checks.
+
+    `Publisher.publish(bytes)` type-checks and takes the handle's use guard on every call, half
+    of its cost. The guard keeps a publisher from being destroyed while it publishes; here every
+    publish and every destroy runs in the node's one mutually exclusive callback group, so they
+    never overlap.
+    """
+    return publisher.handle.publish_raw

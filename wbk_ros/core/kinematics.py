@@ -52,6 +52,7 @@ class WholeBodyKinematics:
             ('residual', self._residual))}
         """Read-only views handed out by Kinematics, made once."""
         self._generation = 0
+        self._com_generation = -1
 
     @property
     def contact_rows(self) -> int:
@@ -78,6 +79,14 @@ class WholeBodyKinematics:
                                                   'clip')
         self._generation += 1
         return Kinematics(self, self._generation, v is not None)
+
+    def _center_of_mass(self, generation: int, with_velocity: bool) -> tuple:
+        """(com, vcom) of this generation, computed on first request (velocity when known)."""
+        if self._com_generation != generation:
+            level = pin.KinematicLevel.VELOCITY if with_velocity else pin.KinematicLevel.POSITION
+            pin.centerOfMass(self.model.pin_model, self.data, level, False)
+            self._com_generation = generation
+        return self.data.com[0], self.data.vcom[0]
 
 
 class Kinematics:
@@ -144,16 +153,13 @@ class Kinematics:
 
     def com(self) -> np.ndarray:
         """Center of mass position [m] in the world frame."""
-        owner = self._check()
-        model = owner.model.pin_model
-        return pin.centerOfMass(model, owner.data, pin.KinematicLevel.POSITION, False).copy()
+        return self._check()._center_of_mass(self._generation, self.has_velocity)[0].copy()
 
     def com_velocity(self) -> np.ndarray:
         """Center of mass velocity [m/s] in the world frame."""
         owner = self._check()
         self._require_velocity('CoM velocity')
-        pin.centerOfMass(owner.model.pin_model, owner.data, pin.KinematicLevel.VELOCITY, False)
-        return owner.data.vcom[0].copy()
+        return owner._center_of_mass(self._generation, True)[1].copy()
 
 
 def _frame_id(model: RobotModel, name: str, role: str) -> int:

@@ -52,6 +52,8 @@ class _NameLayout:
     msg_all: Index
     v_all: Index
     slots: Index
+    drives_joints: bool
+    """The message names at least one joint of the model."""
     update: JointUpdate
 
 
@@ -72,6 +74,8 @@ class RobotState:
         self._slot_index = {name: i for i, name in enumerate(self._slot_names)}
         self._position_known = np.zeros(len(self._slot_names), dtype=bool)
         self._velocity_known = np.zeros(len(self._slot_names), dtype=bool)
+        self._joints_complete = not self._slot_names
+        self._velocities_complete = not self._slot_names
         self._mimic = frozenset(model.mimic_joint_names)
         self._layouts: dict = {}
         self.base_known = not model.floating_base
@@ -92,12 +96,12 @@ class RobotState:
     @property
     def joints_complete(self) -> bool:
         """Every movable joint's position has arrived."""
-        return bool(self._position_known.all())
+        return self._joints_complete
 
     @property
     def has_velocity(self) -> bool:
         """Tell whether every joint's latest input carried a velocity and the base is known."""
-        return self.base_known and bool(self._velocity_known.all())
+        return self.base_known and self._velocities_complete
 
     def set_base(self, position: Sequence[float], orientation: Sequence[float],
                  linear: Sequence[float], angular: Sequence[float]) -> None:
@@ -145,9 +149,16 @@ class RobotState:
                 q[layout.q_cos] = np.cos(angles)
                 q[layout.q_cos + 1] = np.sin(angles)
             self._position_known[layout.slots] = True
+            if not self._joints_complete:
+                self._joints_complete = bool(np.logical_and.reduce(self._position_known))
         if vel is not None:
             self.v[layout.v_all] = vel[layout.msg_all]
-        self._velocity_known[layout.slots] = vel is not None
+            self._velocity_known[layout.slots] = True
+            if not self._velocities_complete:
+                self._velocities_complete = bool(np.logical_and.reduce(self._velocity_known))
+        elif layout.drives_joints:
+            self._velocity_known[layout.slots] = False
+            self._velocities_complete = False
         return layout.update
 
     def _layout(self, names: Sequence[str]) -> _NameLayout:
@@ -183,7 +194,7 @@ class RobotState:
             len(names), _index(msg_scalar), _index(q_scalar),
             np.array(msg_unbounded, dtype=np.intp) if msg_unbounded else None,
             np.array(q_cos, dtype=np.intp) if q_cos else None,
-            _index(msg_all), _index(v_all), _index(slot_ids),
+            _index(msg_all), _index(v_all), _index(slot_ids), bool(slot_ids),
             JointUpdate(tuple(unknown), tuple(mimic)))
 
 
@@ -201,7 +212,7 @@ def _values(values: Sequence[float], size: int, what: str) -> Optional[np.ndarra
     array = np.asarray(values, dtype=float)
     if array.shape != (size,):
         raise LengthMismatchError(f'{len(values)} {what} values for {size} joint names')
-    if not np.isfinite(array).all():
+    if not np.logical_and.reduce(np.isfinite(array)):
         raise NonFiniteError(f'joint {what} contains NaN or Inf')
     return array
 

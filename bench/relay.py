@@ -1,0 +1,56 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Transport floor for the end-to-end stage: receives JointState and publishes a pre-built PoseArray.
+
+It subscribes and publishes like wbk_node (same node name, topics and QoS) and computes nothing:
+the PoseArray of `--poses` poses is built once and only its stamp is copied from the input.
+"""
+
+import argparse
+import sys
+
+from geometry_msgs.msg import PoseArray
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+
+from wbk_ros import conversions
+from wbk_ros.executors import EXECUTORS, make_executor, spin_until_shutdown
+from wbk_ros.node import INPUT_QOS, OUTPUT_QOS
+
+
+class Relay(Node):
+    """Answers every joint state with the same PoseArray, stamped like the input."""
+
+    def __init__(self, poses: int):
+        super().__init__('wbk')
+        self.msg = conversions.pose_array(poses)
+        self.msg.header.frame_id = 'odom'
+        self.pub = self.create_publisher(PoseArray, '~/link_poses', OUTPUT_QOS)
+        self.create_subscription(JointState, 'joint_states', self._on_joint_state, INPUT_QOS)
+
+    def _on_joint_state(self, msg: JointState) -> None:
+        self.msg.header.stamp = msg.header.stamp
+        self.pub.publish(self.msg)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument('--executor', choices=sorted(EXECUTORS), default='single')
+    parser.add_argument('--poses', type=int, default=60)
+    options = parser.parse_args(rclpy.utilities.remove_ros_args(sys.argv)[1:])
+    rclpy.init()
+    executor = make_executor(options.executor)
+    executor.add_node(Relay(options.poses))
+    try:
+        spin_until_shutdown(executor)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,93 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""Inputs read from CDR bytes against rclpy's own deserialization of the same bytes."""
+
+from hypothesis import given, settings, strategies as st
+from nav_msgs.msg import Odometry
+import numpy as np
+import pytest
+from rclpy.serialization import deserialize_message, serialize_message
+from sensor_msgs.msg import JointState
+from wbk_ros.serialized_inputs import JointStateReader, MalformedMessageError, read_odometry
+
+FLOATS = st.floats(allow_nan=False, width=64)
+TEXT = st.text(max_size=30)
+
+
+def joint_state(frame, stamp, names, positions, velocities, efforts) -> JointState:
+    msg = JointState(name=names, position=positions, velocity=velocities, effort=efforts)
+    msg.header.frame_id = frame
+    msg.header.stamp.sec, msg.header.stamp.nanosec = stamp
+    return msg
+
+
+def joint_states():
+    return st.builds(
+        joint_state,
+        TEXT, st.tuples(st.integers(-2**31, 2**31 - 1), st.integers(0, 999_999_999)),
+        st.lists(TEXT, max_size=40), st.lists(FLOATS, max_size=40),
+        st.lists(FLOATS, max_size=40), st.lists(FLOATS, max_size=5))
+
+
+def assert_reads_as_rclpy(reader: JointStateReader, msg: JointState) -> None:
+    data = serialize_message(msg)
+    expected = deserialize_message(data, JointState)
+    got = reader.read(data)
+    assert (got.sec, got.nanosec) == (expected.header.stamp.sec, expected.header.stamp.nanosec)
+    assert got.names == tuple(expected.name)
+    np.testing.assert_array_equal(got.positions, np.array(expected.position))
+    np.testing.assert_array_equal(got.velocities, np.array(expected.velocity))
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(joint_states(), min_size=1, max_size=4))
+def test_joint_states_read_as_rclpy_reads_them(messages):
+    reader = JointStateReader()
+    for msg in messages + messages[:1]:
+        assert_reads_as_rclpy(reader, msg)
+
+
+def test_a_repeated_name_list_is_recognised_and_a_changed_one_is_parsed():
+    reader = JointStateReader()
+    first = JointState(name=['a', 'bb'], position=[1.0, 2.0])
+    assert_reads_as_rclpy(reader, first)
+    cached = reader.read(serialize_message(first)).names
+    assert cached is reader.read(serialize_message(JointState(name=['a', 'bb']))).names
+    assert_reads_as_rclpy(reader, JointState(name=['a', 'bc'], position=[3.0, 4.0]))
+    assert_reads_as_rclpy(reader, JointState(name=['a'], position=[5.0]))
+
+
+@settings(max_examples=200, deadline=None)
+@given(TEXT, TEXT, st.lists(FLOATS, min_size=13, max_size=13), st.integers(0, 2**31 - 1))
+def test_odometry_reads_as_rclpy_reads_it(frame, child, numbers, sec):
+    msg = Odometry()
+    msg.header.frame_id, msg.child_frame_id, msg.header.stamp.sec = frame, child, sec
+    pose, twist = msg.pose.pose, msg.twist.twist
+    (pose.position.x, pose.position.y, pose.position.z, pose.orientation.x, pose.orientation.y,
+     pose.orientation.z, pose.orientation.w) = numbers[:7]
+    twist.linear.x, twist.linear.y, twist.linear.z = numbers[7:10]
+    twist.angular.x, twist.angular.y, twist.angular.z = numbers[10:]
+    msg.pose.covariance = np.full(36, 7.0)
+    data = serialize_message(msg)
+    expected = deserialize_message(data, Odometry)
+    got = read_odometry(data)
+    assert (got.frame_id, got.child_frame_id) == (expected.header.frame_id,
+                                                  expected.child_frame_id)
+    assert (got.sec, got.nanosec) == (sec, 0)
+    assert got.position + got.orientation + got.linear + got.angular == tuple(numbers)
+
+
+@pytest.mark.parametrize('msg, read', [
+    (JointState(name=['left', 'right'], position=[1.0, 2.0], velocity=[3.0, 4.0]),
+     JointStateReader().read),
+    (Odometry(child_frame_id='base_link'), read_odometry)])
+def test_every_truncation_is_refused_as_malformed(msg, read):
+    data = serialize_message(msg)
+    refused = 0
+    for end in range(len(data)):
+        try:
+            read(data[:end])
+        except MalformedMessageError:
+            refused += 1
+    unread = 8 if isinstance(msg, JointState) else 0  # the effort count and final padding
+    assert refused == len(data) - unread

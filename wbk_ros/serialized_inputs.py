@@ -1,0 +1,167 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+JointState and Odometry read straight from their CDR bytes (subscriptions with raw=True).
+
+Turning each message into Python objects costs rclpy more than the kinematics: a Talos
+JointState at 1 kHz and Odometry at 500 Hz took 12 % of a core before any callback ran. Only
+the fields the node uses are read. A joint message's name list is the same message after
+message, so its bytes are compared with the last list's and parsed only when they differ.
+"""
+
+from dataclasses import dataclass
+import struct
+from typing import Optional
+
+import numpy as np
+
+from wbk_ros.serialized_message import STAMP, STAMP_OFFSET
+
+UINT32 = struct.Struct('<I')
+POSE = struct.Struct('<7d')
+TWIST = struct.Struct('<6d')
+COVARIANCE_BYTES = 36 * 8
+
+
+class MalformedMessageError(ValueError):
+    """The bytes end early or a length runs past them."""
+
+
+@dataclass(frozen=True)
+class JointMessage:
+    """The fields of a sensor_msgs/JointState the node uses; empty arrays mean absent."""
+
+    sec: int
+    nanosec: int
+    names: tuple
+    positions: np.ndarray
+    velocities: np.ndarray
+
+
+@dataclass(frozen=True)
+class OdometryMessage:
+    """The fields of a nav_msgs/Odometry the node uses; the twist is in child_frame_id."""
+
+    sec: int
+    nanosec: int
+    frame_id: str
+    child_frame_id: str
+    position: tuple
+    orientation: tuple
+    linear: tuple
+    angular: tuple
+
+
+class _Reader:
+    """Walks CDR bytes, aligned as CDR requires (counting after the encapsulation header)."""
+
+    def __init__(self, data: bytes, position: int):
+        self.data, self.position = data, position
+
+    def align(self, size: int) -> None:
+        self.position += -(self.position - STAMP_OFFSET) % size
+
+    def _take(self, size: int) -> int:
+        start = self.position
+        if start + size > len(self.data):
+            raise MalformedMessageError(f'message ends at byte {len(self.data)}, '
+                                        f'{start + size} needed')
+        self.position += size
+        return start
+
+    def uint32(self) -> int:
+        self.align(4)
+        return UINT32.unpack_from(self.data, self._take(4))[0]
+
+    def string(self) -> str:
+        size = self.uint32()
+        start = self._take(size)
+        return self.data[start:start + size - 1].decode(errors='replace') if size else ''
+
+    def skip_string(self) -> None:
+        self._take(self.uint32())
+
+    def float64s(self) -> np.ndarray:
+        count = self.uint32()
+        if count:
+            self.align(8)
+        return np.frombuffer(self.data, dtype='<f8', count=count, offset=self._take(8 * count))
+
+    def unpack(self, layout: struct.Struct) -> tuple:
+        self.align(8)
+        return layout.unpack_from(self.data, self._take(layout.size))
+
+
+class JointStateReader:
+    """Reads JointState bytes, remembering the bytes and names of the last name list."""
+
+    def __init__(self):
+        self._names: tuple = ()
+        self._known: Optional[bytes] = None
+        """The last name list's bytes, alignment padding zeroed."""
+        self._mask = np.zeros(0, dtype=np.uint8)
+        """0 at the name list's padding bytes (publishers leave them unset), 0xFF elsewhere."""
+        self._scratch = np.zeros(0, dtype=np.uint8)
+
+    def read(self, data: bytes) -> JointMessage:
+        """Return the stamp, names, positions and velocities of a serialized JointState."""
+        if len(data) < STAMP_OFFSET + STAMP.size:
+            raise MalformedMessageError(f'{len(data)} bytes cannot hold a JointState')
+        sec, nanosec = STAMP.unpack_from(data, STAMP_OFFSET)
+        reader = _Reader(data, STAMP_OFFSET + STAMP.size)
+        reader.skip_string()
+        reader.align(4)
+        names = self._read_names(reader)
+        positions = reader.float64s()
+        velocities = reader.float64s()
+        return JointMessage(sec, nanosec, names, positions, velocities)
+
+    def _read_names(self, reader: _Reader) -> tuple:
+        """
+        Return the names, reusing the last list when every byte but padding is the same.
+
+        CDR of a string sequence delimits itself (a count, then each length), so equal bytes
+        mean equal names.
+        """
+        start, size = reader.position, len(self._mask)
+        if self._known is not None and start + size <= len(reader.data):
+            window = np.frombuffer(reader.data, dtype=np.uint8, count=size, offset=start)
+            np.bitwise_and(window, self._mask, out=self._scratch)
+            if self._scratch.tobytes() == self._known:
+                reader.position += size
+                return self._names
+        return self._parse_names(reader)
+
+    def _parse_names(self, reader: _Reader) -> tuple:
+        start, padding, names = reader.position, [], []
+        for _ in range(reader.uint32()):
+            before = reader.position
+            reader.align(4)
+            padding.extend(range(before - start, reader.position - start))
+            names.append(reader.string())
+        block = np.frombuffer(reader.data, dtype=np.uint8, count=reader.position - start,
+                              offset=start)
+        self._mask = np.full(len(block), 0xFF, dtype=np.uint8)
+        self._mask[padding] = 0
+        self._known = (block & self._mask).tobytes()
+        self._scratch = np.empty_like(self._mask)
+        self._names = tuple(names)
+        return self._names
+
+
+def read_odometry(data: bytes) -> OdometryMessage:
+    """Return the stamp, frames, pose and twist of a serialized Odometry."""
+    if len(data) < STAMP_OFFSET + STAMP.size:
+        raise MalformedMessageError(f'{len(data)} bytes cannot hold an Odometry')
+    sec, nanosec = STAMP.unpack_from(data, STAMP_OFFSET)
+    reader = _Reader(data, STAMP_OFFSET + STAMP.size)
+    frame_id = reader.string()
+    child_frame_id = reader.string()
+    pose = reader.unpack(POSE)
+    reader.position += COVARIANCE_BYTES
+    twist = reader.unpack(TWIST)
+    reader.position += COVARIANCE_BYTES
+    if reader.position > len(data):
+        raise MalformedMessageError(f'message ends at byte {len(data)}, {reader.position} needed')
+    return OdometryMessage(sec, nanosec, frame_id, child_frame_id, pose[:3], pose[3:],
+                           twist[:3], twist[3:])
