@@ -4,7 +4,8 @@
 Benchmark every stage against its floor, measured in the same run; prints a table, writes JSON.
 
 Stages: (1) raw Pinocchio floor, (2) core update, (3) node update from callback entry to the last
-publish, (4) the lesson's numpy recursion, (6) scaling with random trees, (7) node memory growth.
+publish, (4) the lesson's numpy recursion, (5) end to end across processes against a relay,
+(6) scaling with random trees, (7) node memory growth.
 """
 
 import json
@@ -23,6 +24,7 @@ os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
 os.environ.setdefault('ROS_DOMAIN_ID', str(os.getpid() % 90 + 5))
 
 from conftest import robot_urdf  # noqa: E402, I100 (after the sys.path set-up)
+import end_to_end  # noqa: E402
 from messages import joint_state, odometry  # noqa: E402
 from test_kinematics import random_state  # noqa: E402
 from test_lesson_recursion import Tree  # noqa: E402
@@ -153,6 +155,34 @@ def scaling(rng) -> dict:
     return result
 
 
+def end_to_end_stage(seconds: float = 10.0) -> dict:
+    """Stage 5 on Talos, 2 contacts: node and relay, each spun by both executors."""
+    from wbk_ros.executors import DEFAULT_EXECUTOR
+    path, _, contacts = ROBOTS['talos']
+    model = RobotModel.from_file(robot_urdf(path))
+    q, v, names, positions, velocities = inputs(model)
+    driver_inputs = (list(names), positions.tolist(), velocities.tolist(),
+                     odometry(q[:7], v[:6], 'base_link'))
+    result = {}
+    for executor in dict.fromkeys((DEFAULT_EXECUTOR, 'single')):
+        for kind in ('relay', 'node'):
+            result[f'{kind} {executor}'] = end_to_end.run(
+                kind, executor, driver_inputs, robot_urdf(path), contacts[:2],
+                len(model.link_names), seconds)
+    return result
+
+
+def print_end_to_end(result: dict) -> None:
+    print(f'{"end to end, 1 kHz":<18}{"p50 us":>9}{"p99 us":>9}{"rate Hz":>9}{"lost":>6}'
+          f'{"CPU %":>7}{"p50/relay":>11}{"CPU/relay":>11}')
+    for name, row in result.items():
+        relay = result['relay ' + name.split()[1]]
+        print(f'{name:<18}{row["p50_us"]:>9.0f}{row["p99_us"]:>9.0f}{row["rate_hz"]:>9.1f}'
+              f'{row["lost"]:>6}{row["cpu_percent"]:>7.1f}'
+              f'{row["p50_us"] / relay["p50_us"]:>11.2f}'
+              f'{row["cpu_percent"] / relay["cpu_percent"]:>11.2f}')
+
+
 def main() -> int:
     rng = np.random.default_rng(0)
     rows, report = [], {'machine': os.uname().machine, 'cores': os.cpu_count()}
@@ -175,6 +205,7 @@ def main() -> int:
                 entry['rss_growth_mb_100k'] = growth
             report[f'{robot} {count} contacts'] = entry
             rows.append((f'{robot} {count}c', floor, core, node, seed))
+    report['end_to_end'] = end_to_end_stage()
     report['scaling_us_per_link'] = scaling(rng)
     print(f'{"case":<12}{"floor us":>10}{"core us":>10}{"core/fl":>9}{"node us":>10}'
           f'{"node/fl":>9}{"seed us":>10}{"seed/core":>11}')
@@ -184,6 +215,7 @@ def main() -> int:
     per_link = report['scaling_us_per_link']
     print('scaling, core us per link: ' + '  '.join(f'{k}: {v:.2f}' for k, v in per_link.items())
           + f'   600/100 = {per_link[600] / per_link[100]:.2f}')
+    print_end_to_end(report['end_to_end'])
     print(f'node RSS growth over 100k updates (talos, 2 contacts): '
           f'{report["talos 2 contacts"]["rss_growth_mb_100k"]:.2f} MB')
     out = HERE / 'results' / 'bench.json'

@@ -2,20 +2,30 @@
 # SPDX-License-Identifier: Apache-2.0
 """The node under bad input and faults: it keeps answering every good message and says why."""
 from collections import Counter
+import json
 import math
+import os
+from pathlib import Path
+import subprocess
+import sys
 import time
 
 from conftest import DEMO_URDF
+from geometry_msgs.msg import PoseArray
 from messages import joint_state, odometry
 import numpy as np
 import pytest
 from ros_harness import Harness
+from sensor_msgs.msg import JointState
 from std_msgs.msg import String
-from wbk_ros.core import RobotModel
+from wbk_ros import conversions
+from wbk_ros.core import RobotModel, RobotState, WholeBodyKinematics
 from wbk_ros.stepping_gait import SteppingGait
 
 
 FUZZ_MALFORMED = 10_000
+FLOOD_RATE = 10_000
+FLOOD_SECONDS = 5
 
 
 @pytest.fixture
@@ -121,6 +131,69 @@ def test_odometry_silence_warns_after_the_timeout_and_recovers(demo):
         h.send(*valid_pair(gait, time.monotonic()))
         h.spin_for(0.01)
     assert ord(h.received['diagnostics'][-1].status[1].level) == 0
+
+
+def rss_mb() -> float:
+    with open('/proc/self/statm') as statm:
+        return int(statm.read().split()[1]) * os.sysconf('SC_PAGE_SIZE') / 2**20
+
+
+def demo_q(gait, sample, positions) -> np.ndarray:
+    """Return q: the gait's base pose with the given joint positions."""
+    state = RobotState(gait.model)
+    state.set_base(sample.base_pose[:3], sample.base_pose[3:], [0.0] * 3, [0.0] * 3)
+    state.set_joints(gait.joint_names, positions)
+    return state.q
+
+
+def test_a_10_khz_flood_keeps_diagnostics_memory_and_latency_bounded(demo):
+    h, gait = demo
+    h.send(*valid_pair(gait, 0.0))
+    latencies = []
+    h.tester.create_subscription(
+        PoseArray, 'wbk/link_poses',
+        lambda msg: latencies.append(time.time_ns() - conversions.stamp_ns(msg.header.stamp)),
+        100)
+    flood, final = gait.sample(0.1).joint_positions, gait.sample(0.37).joint_positions
+    plan = [list(gait.joint_names), list(flood), list(final), FLOOD_RATE, FLOOD_SECONDS]
+    rss_before, reports = rss_mb(), len(h.received['diagnostics'])
+    publisher = subprocess.Popen([sys.executable, str(Path(__file__).with_name(
+        'flood_publisher.py')), json.dumps(plan)], stdout=subprocess.PIPE, text=True)
+    while publisher.poll() is None:
+        h.spin_for(0.05)
+        del h.received['poses'][:-1]  # the test's own copies are not the node's memory
+    result = json.loads(publisher.stdout.read())
+    final_stamp = tuple(result['final'])
+    assert h.spin_until(lambda: (h.received['poses'][-1].header.stamp.sec,
+                                 h.received['poses'][-1].header.stamp.nanosec) == final_stamp)
+    assert result['sent'] > 0.5 * FLOOD_RATE * FLOOD_SECONDS, 'the flood was not a flood'
+    assert len(h.received['diagnostics']) - reports >= FLOOD_SECONDS - 1
+    assert rss_mb() - rss_before < 20
+    during = np.array(latencies[:-1]) * 1e-9
+    assert np.percentile(during, 99) < 0.25, 'a backlog built up'
+    assert during[-len(during) // 5:].mean() < 0.1
+    k = WholeBodyKinematics(gait.model).update(demo_q(gait, gait.sample(0.0), final))
+    got = h.received['poses'][-1].poses
+    rows = [[p.position.x, p.position.y, p.position.z] for p in got]
+    np.testing.assert_allclose(rows, k.link_poses()[:, :3], atol=1e-12)
+
+
+def test_a_joint_publisher_restarting_with_another_subset_merges_by_name(demo):
+    h, gait = demo
+    h.send(*valid_pair(gait, 0.0))
+    h.tester.destroy_publisher(h.pub_joints)
+    h.pub_joints = h.tester.create_publisher(JointState, 'joint_states', 10)
+    assert h.connected()
+    names = list(gait.joint_names)
+    subset = names[::-2]
+    sample = gait.sample(0.0)
+    moved = {name: 0.1 * (i + 1) for i, name in enumerate(subset)}
+    poses = h.send(None, joint_state(subset, moved.values(), [0.0] * len(subset), 1.5))
+    positions = [moved.get(name, value) for name, value in zip(names, sample.joint_positions)]
+    k = WholeBodyKinematics(gait.model).update(demo_q(gait, sample, positions))
+    rows = [[p.position.x, p.position.y, p.position.z] for p in poses.poses]
+    np.testing.assert_allclose(rows, k.link_poses()[:, :3], atol=1e-12)
+    assert h.diagnostics()['inputs'][2]['awaiting'] == ''
 
 
 def chain_urdf(links: int) -> str:
