@@ -9,9 +9,8 @@ the fields the node uses are read. A joint message's name list is the same messa
 message, so its bytes are compared with the last list's and parsed only when they differ.
 """
 
-from dataclasses import dataclass
 import struct
-from typing import Optional
+from typing import NamedTuple, Optional
 
 import numpy as np
 
@@ -27,8 +26,7 @@ class MalformedMessageError(ValueError):
     """The bytes end early or a length runs past them."""
 
 
-@dataclass(frozen=True)
-class JointMessage:
+class JointMessage(NamedTuple):
     """The fields of a sensor_msgs/JointState the node uses; empty arrays mean absent."""
 
     sec: int
@@ -38,8 +36,7 @@ class JointMessage:
     velocities: np.ndarray
 
 
-@dataclass(frozen=True)
-class OdometryMessage:
+class OdometryMessage(NamedTuple):
     """The fields of a nav_msgs/Odometry the node uses; the twist is in child_frame_id."""
 
     sec: int
