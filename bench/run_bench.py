@@ -39,16 +39,23 @@ ROBOTS = {
 }
 
 
-def median_us(function, repeat: int = 2000) -> float:
-    """Median wall time of one call [us], over `repeat` calls after a warm-up."""
+def median_us(function, repeat: int = 2000, rounds: int = 5) -> float:
+    """
+    Time of one call [us]: the lowest of `rounds` medians, each over repeat / rounds calls.
+
+    On a noisy machine other work only ever adds time, so the quietest round is the figure.
+    """
     for _ in range(50):
         function()
-    samples = np.empty(repeat)
-    for i in range(repeat):
-        started = time.perf_counter()
-        function()
-        samples[i] = time.perf_counter() - started
-    return float(np.median(samples) * 1e6)
+    samples = np.empty(max(repeat // rounds, 1))
+    medians = []
+    for _ in range(rounds):
+        for i in range(len(samples)):
+            started = time.perf_counter()
+            function()
+            samples[i] = time.perf_counter() - started
+        medians.append(np.median(samples))
+    return float(min(medians) * 1e6)
 
 
 def inputs(model, seed=1):

@@ -87,11 +87,13 @@ class FramePoseReader:
         self._table = placement_table(data)
         self._placements = [data.oMf[i] for i in frame_ids]
         count = len(self._ids)
-        self._gathered = np.zeros((count, SE3_DOUBLES))
-        self._products = np.empty((count, 16))
-        self._row_offsets = np.arange(count, dtype=np.intp) * 4
+        gathered = np.zeros((count, SE3_DOUBLES))
         self.poses = np.zeros((count, 7))
         """The last poses read, one row per frame id."""
+        self._work = (gathered, self.poses[:, :3], gathered[:, TRANSLATION],
+                      np.empty((count, 16)), np.arange(count, dtype=np.intp) * 4,
+                      self.poses[:, 3:])
+        """Buffers and views of the hot path, made once."""
 
     @property
     def mapped(self) -> bool:
@@ -100,16 +102,16 @@ class FramePoseReader:
 
     def read(self) -> np.ndarray:
         """Read the current `data.oMf` of the selected frames; returns `poses`."""
-        gathered, poses = self._gathered, self.poses
+        gathered, translation_out, translation_in, products, offsets, quaternions = self._work
         if self._table is not None:
             np.take(self._table, self._ids, 0, gathered)
         else:
             for row, placement in enumerate(self._placements):
                 gathered[row, :9] = placement.rotation.ravel(order='F')
                 gathered[row, TRANSLATION] = placement.translation
-        poses[:, :3] = gathered[:, TRANSLATION]
-        rotations_to_quaternions(gathered, self._products, self._row_offsets, poses[:, 3:])
-        return poses
+        translation_out[...] = translation_in
+        rotations_to_quaternions(gathered, products, offsets, quaternions)
+        return self.poses
 
 
 def rotations_to_quaternions(gathered: np.ndarray, products: np.ndarray,

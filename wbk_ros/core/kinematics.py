@@ -45,7 +45,8 @@ class WholeBodyKinematics:
         self._constraint_rows = np.array(
             [6 * k + r for k in range(contacts) for r in range(rows)], dtype=np.intp)
         """Entries of the flattened contact velocities that are constraint rows."""
-        self._residual = (self._velocities.reshape(-1) if rows == 6
+        self._residual_is_view = rows == 6
+        self._residual = (self._velocities.reshape(-1) if self._residual_is_view
                           else np.zeros(rows * contacts))
         self._views = {name: _read_only(array) for name, array in (
             ('poses', self._poses.poses), ('velocities', self._velocities),
@@ -74,7 +75,7 @@ class WholeBodyKinematics:
         if v is not None:
             for jacobian, velocity in zip(self._jacobians, self._velocities):
                 np.dot(jacobian, v, velocity)
-            if self._residual.base is None:
+            if not self._residual_is_view:
                 self._velocities.reshape(-1).take(self._constraint_rows, 0, self._residual,
                                                   'clip')
         self._generation += 1
