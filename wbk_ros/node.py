@@ -28,7 +28,9 @@ from wbk_ros.health import DurationStats, InputHealth
 from wbk_ros.output_pipeline import OutputPipeline
 from wbk_ros.serialized_inputs import JointStateReader, MalformedMessageError, read_odometry
 
-INPUT_QOS = QoSProfile(depth=10, history=HistoryPolicy.KEEP_LAST,
+INPUT_DEPTH = 50
+"""Inputs queued while a callback runs: 50 ms at 1 kHz; a flood waits behind 50 at most."""
+INPUT_QOS = QoSProfile(depth=INPUT_DEPTH, history=HistoryPolicy.KEEP_LAST,
                        reliability=ReliabilityPolicy.BEST_EFFORT)
 """Best effort receives from reliable and best-effort publishers alike."""
 LATCHED_QOS = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
