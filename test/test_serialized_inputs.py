@@ -47,6 +47,20 @@ def test_joint_states_read_as_rclpy_reads_them(messages):
         assert_reads_as_rclpy(reader, msg)
 
 
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.sampled_from(['a', 'bb', 'ccc', 'dddd']), max_size=6),
+       st.lists(st.tuples(st.sampled_from(['', 'odom', 'xy']), st.booleans(), st.booleans(),
+                          FLOATS), min_size=2, max_size=6))
+def test_messages_of_the_same_shape_read_as_rclpy_reads_them(names, variants):
+    """Same names, frame and array counts put every part at the same offset: the fast path."""
+    reader = JointStateReader()
+    for frame, with_positions, with_velocities, value in variants:
+        n = len(names)
+        assert_reads_as_rclpy(reader, joint_state(
+            frame, (1, 2), names, [value] * n if with_positions else [],
+            [-value] * n if with_velocities else [], []))
+
+
 def test_a_repeated_name_list_is_recognised_and_a_changed_one_is_parsed():
     reader = JointStateReader()
     first = JointState(name=['a', 'bb'], position=[1.0, 2.0])

@@ -6,7 +6,8 @@ JointState and Odometry read straight from their CDR bytes (subscriptions with r
 Turning each message into Python objects costs rclpy more than the kinematics: a Talos
 JointState at 1 kHz and Odometry at 500 Hz took 12 % of a core before any callback ran. Only
 the fields the node uses are read. A joint message's name list is the same message after
-message, so its bytes are compared with the last list's and parsed only when they differ.
+message, so its bytes are compared with the last list's and parsed only when they differ; a
+message of the same shape as the last one is read at the offsets found then.
 """
 
 import struct
@@ -17,6 +18,8 @@ import numpy as np
 from wbk_ros.serialized_message import STAMP, STAMP_OFFSET
 
 UINT32 = struct.Struct('<I')
+FRAME_ID = STAMP_OFFSET + STAMP.size
+"""Where a stamped message's header frame_id (its length first) starts."""
 POSE = struct.Struct('<7d')
 TWIST = struct.Struct('<6d')
 COVARIANCE_BYTES = 36 * 8
@@ -89,6 +92,45 @@ class _Reader:
         return layout.unpack_from(self.data, self._take(layout.size))
 
 
+class _Layout(NamedTuple):
+    """
+    Offsets of one JointState's parts, valid for a message of the same shape.
+
+    Same length, same frame_id length, the same name list and the same array counts put every
+    part at the same offset, since each offset follows from the ones before it.
+    """
+
+    size: int
+    names: int
+    positions_count: int
+    position_count: int
+    velocities_count: int
+    velocity_count: int
+
+    def matches(self, data: bytes) -> bool:
+        """Tell whether `data`, of a name list checked apart, has its parts where these are."""
+        if len(data) != self.size:
+            return False
+        frame_end = FRAME_ID + 4 + UINT32.unpack_from(data, FRAME_ID)[0]
+        return (frame_end + -(frame_end - STAMP_OFFSET) % 4 == self.names
+                and UINT32.unpack_from(data, self.positions_count)[0] == self.position_count
+                and UINT32.unpack_from(data, self.velocities_count)[0] == self.velocity_count)
+
+    def positions(self, data: bytes) -> np.ndarray:
+        return _doubles_after(data, self.positions_count, self.position_count)
+
+    def velocities(self, data: bytes) -> np.ndarray:
+        return _doubles_after(data, self.velocities_count, self.velocity_count)
+
+
+def _doubles_after(data: bytes, count_at: int, count: int) -> np.ndarray:
+    """Return the float64s of a sequence whose count is at `count_at` (8-aligned when any)."""
+    start = count_at + 4
+    if count:
+        start += -(start - STAMP_OFFSET) % 8
+    return np.frombuffer(data, dtype='<f8', count=count, offset=start)
+
+
 class JointStateReader:
     """Reads JointState bytes, remembering the bytes and names of the last name list."""
 
@@ -99,35 +141,49 @@ class JointStateReader:
         self._mask = np.zeros(0, dtype=np.uint8)
         """0 at the name list's padding bytes (publishers leave them unset), 0xFF elsewhere."""
         self._scratch = np.zeros(0, dtype=np.uint8)
+        self._layout: Optional[_Layout] = None
+        """Where the last message kept its parts."""
 
     def read(self, data: bytes) -> JointMessage:
         """Return the stamp, names, positions and velocities of a serialized JointState."""
-        if len(data) < STAMP_OFFSET + STAMP.size:
+        if len(data) < FRAME_ID + 4:
             raise MalformedMessageError(f'{len(data)} bytes cannot hold a JointState')
         sec, nanosec = STAMP.unpack_from(data, STAMP_OFFSET)
-        reader = _Reader(data, STAMP_OFFSET + STAMP.size)
+        layout = self._layout
+        if layout is not None and layout.matches(data) and self._names_match(data, layout.names):
+            return JointMessage(sec, nanosec, self._names, layout.positions(data),
+                                layout.velocities(data))
+        reader = _Reader(data, FRAME_ID)
         reader.skip_string()
         reader.align(4)
-        names = self._read_names(reader)
+        names_at = reader.position
+        if self._names_match(data, names_at):
+            reader.position += len(self._mask)
+        else:
+            self._parse_names(reader)
+        reader.align(4)
+        positions_at = reader.position
         positions = reader.float64s()
+        reader.align(4)
+        velocities_at = reader.position
         velocities = reader.float64s()
-        return JointMessage(sec, nanosec, names, positions, velocities)
+        self._layout = _Layout(len(data), names_at, positions_at, len(positions), velocities_at,
+                               len(velocities))
+        return JointMessage(sec, nanosec, self._names, positions, velocities)
 
-    def _read_names(self, reader: _Reader) -> tuple:
+    def _names_match(self, data: bytes, start: int) -> bool:
         """
-        Return the names, reusing the last list when every byte but padding is the same.
+        Tell whether the last name list is at `start`, comparing every byte but padding.
 
         CDR of a string sequence delimits itself (a count, then each length), so equal bytes
         mean equal names.
         """
-        start, size = reader.position, len(self._mask)
-        if self._known is not None and start + size <= len(reader.data):
-            window = np.frombuffer(reader.data, dtype=np.uint8, count=size, offset=start)
-            np.bitwise_and(window, self._mask, out=self._scratch)
-            if self._scratch.tobytes() == self._known:
-                reader.position += size
-                return self._names
-        return self._parse_names(reader)
+        size = len(self._mask)
+        if self._known is None or start + size > len(data):
+            return False
+        window = np.frombuffer(data, dtype=np.uint8, count=size, offset=start)
+        np.bitwise_and(window, self._mask, out=self._scratch)
+        return self._scratch.tobytes() == self._known
 
     def _parse_names(self, reader: _Reader) -> tuple:
         start, padding, names = reader.position, [], []
