@@ -38,15 +38,16 @@ class WholeBodyKinematics:
         self._contact_ids = [_frame_id(model, name, 'contact frame')
                              for name in self.contact_frames]
         self._poses = FramePoseReader(self.data, self._link_ids)
-        self._jacobians: list = []
+        self._jacobians: list = [None] * len(self._contact_ids)
         """The 6 x nv Jacobian of each contact frame at the last update."""
         rows, contacts = self.contact_model.rows, len(self._contact_ids)
         self._velocities = np.zeros((contacts, 6))
+        self._velocities_flat = self._velocities.reshape(-1)
         self._constraint_rows = np.array(
             [6 * k + r for k in range(contacts) for r in range(rows)], dtype=np.intp)
         """Entries of the flattened contact velocities that are constraint rows."""
         self._residual_is_view = rows == 6
-        self._residual = (self._velocities.reshape(-1) if self._residual_is_view
+        self._residual = (self._velocities_flat if self._residual_is_view
                           else np.zeros(rows * contacts))
         self._views = {name: _read_only(array) for name, array in (
             ('poses', self._poses.poses), ('velocities', self._velocities),
@@ -70,14 +71,14 @@ class WholeBodyKinematics:
         pin.updateFramePlacements(model, data)
         pin.computeJointJacobians(model, data)
         self._poses.read()
-        self._jacobians = [pin.getFrameJacobian(model, data, frame_id, frame)
-                           for frame_id in self._contact_ids]
+        jacobians = self._jacobians
+        for k, frame_id in enumerate(self._contact_ids):
+            jacobians[k] = pin.getFrameJacobian(model, data, frame_id, frame)
         if v is not None:
-            for jacobian, velocity in zip(self._jacobians, self._velocities):
+            for jacobian, velocity in zip(jacobians, self._velocities):
                 np.dot(jacobian, v, velocity)
             if not self._residual_is_view:
-                self._velocities.reshape(-1).take(self._constraint_rows, 0, self._residual,
-                                                  'clip')
+                self._velocities_flat.take(self._constraint_rows, 0, self._residual, 'clip')
         self._generation += 1
         return Kinematics(self, self._generation, v is not None)
 
