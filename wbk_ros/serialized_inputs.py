@@ -61,6 +61,11 @@ class _Reader:
     def align(self, size: int) -> None:
         self.position += -(self.position - STAMP_OFFSET) % size
 
+    def aligned(self, size: int) -> int:
+        """Align, and return the position."""
+        self.align(size)
+        return self.position
+
     def _take(self, size: int) -> int:
         start = self.position
         if start + size > len(self.data):
@@ -82,9 +87,9 @@ class _Reader:
         self._take(self.uint32())
 
     def float64s(self) -> np.ndarray:
+        count_at = self.aligned(4)
         count = self.uint32()
-        if count:
-            self.align(8)
+        self.position = _doubles_offset(count_at, count)
         return np.frombuffer(self.data, dtype='<f8', count=count, offset=self._take(8 * count))
 
     def unpack(self, layout: struct.Struct) -> tuple:
@@ -123,12 +128,15 @@ class _Layout(NamedTuple):
         return _doubles_after(data, self.velocities_count, self.velocity_count)
 
 
-def _doubles_after(data: bytes, count_at: int, count: int) -> np.ndarray:
-    """Return the float64s of a sequence whose count is at `count_at` (8-aligned when any)."""
+def _doubles_offset(count_at: int, count: int) -> int:
+    """Return where a float64 sequence's values start: after its count, 8-aligned when any."""
     start = count_at + 4
-    if count:
-        start += -(start - STAMP_OFFSET) % 8
-    return np.frombuffer(data, dtype='<f8', count=count, offset=start)
+    return start + -(start - STAMP_OFFSET) % 8 if count else start
+
+
+def _doubles_after(data: bytes, count_at: int, count: int) -> np.ndarray:
+    """Return the float64s of a sequence whose count is at `count_at`."""
+    return np.frombuffer(data, dtype='<f8', count=count, offset=_doubles_offset(count_at, count))
 
 
 class JointStateReader:
@@ -161,11 +169,9 @@ class JointStateReader:
             reader.position += len(self._mask)
         else:
             self._parse_names(reader)
-        reader.align(4)
-        positions_at = reader.position
+        positions_at = reader.aligned(4)
         positions = reader.float64s()
-        reader.align(4)
-        velocities_at = reader.position
+        velocities_at = reader.aligned(4)
         velocities = reader.float64s()
         self._layout = _Layout(len(data), names_at, positions_at, len(positions), velocities_at,
                                len(velocities))
@@ -204,10 +210,10 @@ class JointStateReader:
 
 def read_odometry(data: bytes) -> OdometryMessage:
     """Return the stamp, frames, pose and twist of a serialized Odometry."""
-    if len(data) < STAMP_OFFSET + STAMP.size:
+    if len(data) < FRAME_ID:
         raise MalformedMessageError(f'{len(data)} bytes cannot hold an Odometry')
     sec, nanosec = STAMP.unpack_from(data, STAMP_OFFSET)
-    reader = _Reader(data, STAMP_OFFSET + STAMP.size)
+    reader = _Reader(data, FRAME_ID)
     frame_id = reader.string()
     child_frame_id = reader.string()
     pose = reader.unpack(POSE)

@@ -103,18 +103,18 @@ class SerializedMessage:
         fill(prototype, markers)
         if hasattr(prototype, 'header'):
             prototype.header.stamp.sec, prototype.header.stamp.nanosec = MARKER_STAMP
+        msg_type = type(prototype)
         writer = CdrWriter()
-        LEADING_FIELDS[type(prototype)](writer, prototype)
+        LEADING_FIELDS[msg_type](writer, prototype)
         offset = writer.float64s(markers.size)
         self.buffer = writer.data
         self.values = np.frombuffer(
             self.buffer, dtype='<f8', count=markers.size, offset=offset).reshape(shape)
         """Writable view, of `shape`, of the trailing float64 values inside `buffer`."""
         self.values[:] = markers
-        msg_type = type(prototype)
         if (deserialize_message(self.serialized(), msg_type)
                 != deserialize_message(serialize_message(prototype), msg_type)):
-            raise LayoutError(f'{type(prototype).__name__} laid out as CDR does not read back')
+            raise LayoutError(f'{msg_type.__name__} laid out as CDR does not read back')
 
     def set_stamp(self, sec: int, nanosec: int) -> None:
         """Write the header stamp (stamped messages only)."""
@@ -126,7 +126,7 @@ class SerializedMessage:
 
 
 class FramedMessage:
-    """A SerializedMessage per header frame_id, made when a frame_id is first used."""
+    """A SerializedMessage with a header frame_id, laid out again when the frame_id changes."""
 
     def __init__(self, build: Callable[[], object], fill: Callable[[object, np.ndarray], None],
                  shape: tuple):

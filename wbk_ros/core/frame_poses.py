@@ -83,9 +83,11 @@ class FramePoseReader:
 
     def __init__(self, data: pin.Data, frame_ids: Sequence[int]):
         self._data = data
+        """Kept alive: the placement table views its memory."""
         self._ids = np.asarray(frame_ids, dtype=np.intp)
         self._table = placement_table(data)
-        self._placements = [data.oMf[i] for i in frame_ids]
+        self._placements = [] if self._table is not None else [data.oMf[i] for i in frame_ids]
+        """Placements to copy from one by one, when the memory cannot be mapped."""
         count = len(self._ids)
         gathered = np.zeros((count, SE3_DOUBLES))
         self.poses = np.zeros((count, 7))
