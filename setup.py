@@ -9,7 +9,7 @@ and in the virtual environment from requirements.txt.
 
 from glob import glob
 
-from setuptools import find_packages, setup
+from setuptools import Extension, find_packages, setup
 
 PACKAGE = 'wbk_ros'
 
@@ -22,8 +22,10 @@ setup(
         ('share/' + PACKAGE, ['package.xml']),
         ('share/' + PACKAGE + '/config', glob('config/*')),
     ],
+    ext_modules=[Extension(PACKAGE + '.core._placements', ['wbk_ros/core/_placements.c'],
+                           extra_compile_args=['-O2'])],
     install_requires=['setuptools'],
-    zip_safe=True,
+    zip_safe=False,
     maintainer='wbk_ros developers',
     maintainer_email='wbk-ros@example.com',
     description='Whole-body kinematics of floating-base robots for ROS 2',

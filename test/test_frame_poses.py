@@ -1,6 +1,6 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Vectorized pose reading against Eigen's quaternion of each rotation, and the mapped memory."""
+"""The compiled pose conversion against Eigen's quaternions, and the mapped placement memory."""
 
 from hypothesis import given, settings, strategies as st
 import numpy as np
@@ -8,17 +8,20 @@ import pinocchio as pin
 import pytest
 from test_kinematics import random_state
 from wbk_ros.core import frame_poses
-from wbk_ros.core.frame_poses import FramePoseReader, rotations_to_quaternions
+from wbk_ros.core.frame_poses import FramePoseReader
+
+compiled = pytest.mark.skipif(
+    frame_poses.to_poses is None,
+    reason='the compiled helper is not built in this source tree (test_toolchain checks it is)')
 
 
 def quaternions_of(rotations: list) -> np.ndarray:
-    gathered = np.zeros((len(rotations), 12))
+    table = np.zeros((len(rotations), 12))
     for row, rotation in enumerate(rotations):
-        gathered[row, :9] = rotation.ravel(order='F')
-    out = np.empty((len(rotations), 4))
-    rotations_to_quaternions(gathered, np.empty((len(rotations), 16)),
-                             np.arange(len(rotations)) * 4, out)
-    return out
+        table[row, :9] = rotation.ravel(order='F')
+    out = np.empty((len(rotations), 7))
+    frame_poses.to_poses(table, np.arange(len(rotations), dtype=np.intp), out)
+    return out[:, 3:]
 
 
 def eigen_quaternion(rotation: np.ndarray) -> np.ndarray:
@@ -34,6 +37,7 @@ def half_turns() -> list:
             for angle in (np.pi, np.pi - 1e-9, -np.pi + 1e-7, np.pi / 2, 1e-12)]
 
 
+@compiled
 def test_half_turns_and_tiny_angles_match_eigen():
     rotations = half_turns() + [np.eye(3)]
     got = quaternions_of(rotations)
@@ -42,6 +46,7 @@ def test_half_turns_and_tiny_angles_match_eigen():
         assert quaternion[3] >= 0
 
 
+@compiled
 @settings(max_examples=200, deadline=None)
 @given(st.lists(st.tuples(*[st.floats(-4.0, 4.0)] * 3), min_size=1, max_size=40))
 def test_random_rotations_are_unit_and_rebuild_the_matrix(rotation_vectors):
@@ -61,6 +66,7 @@ def talos_placements(talos):
     return data, [talos.frame_id(name) for name in talos.link_names]
 
 
+@compiled
 def test_placements_are_read_from_pinocchio_memory(talos):
     data, ids = talos_placements(talos)
     table = frame_poses.placement_table(data)
@@ -69,20 +75,54 @@ def test_placements_are_read_from_pinocchio_memory(talos):
         assert table[i, :9] == pytest.approx(data.oMf[i].rotation.ravel(order='F'), abs=0)
         assert table[i, 9:] == pytest.approx(data.oMf[i].translation, abs=0)
     reader = FramePoseReader(data, ids)
-    assert reader.mapped
+    assert reader.compiled
     before = reader.read().copy()
     pin.framesForwardKinematics(talos.pin_model, data, pin.neutral(talos.pin_model))
     assert not np.allclose(reader.read(), before), 'the view follows new placements'
 
 
-def test_without_mapped_memory_the_same_poses_are_read(talos, monkeypatch):
+@compiled
+@pytest.mark.parametrize('missing', ['placement_table', 'to_poses'])
+def test_without_the_compiled_path_pinocchio_gives_the_same_poses(talos, monkeypatch, missing):
     data, ids = talos_placements(talos)
-    mapped = FramePoseReader(data, ids).read().copy()
-    monkeypatch.setattr(frame_poses, 'placement_table', lambda data: None)
-    copied = FramePoseReader(data, ids)
-    assert not copied.mapped
-    np.testing.assert_array_equal(copied.read(), mapped)
-    for row, frame_id in enumerate(ids):
-        expected = pin.SE3ToXYZQUAT(data.oMf[frame_id])
-        expected[3:] *= np.sign(expected[6]) or 1.0
-        assert mapped[row] == pytest.approx(expected, abs=1e-15 * 8)
+    compiled = FramePoseReader(data, ids).read().copy()
+    monkeypatch.setattr(frame_poses, missing, (lambda data: None) if missing == 'placement_table'
+                        else None)
+    plain = FramePoseReader(data, ids)
+    assert not plain.compiled
+    out = np.empty_like(compiled)
+    assert plain.read(out) is out
+    np.testing.assert_allclose(out, compiled, rtol=0, atol=1e-15 * 8)
+    assert (out[:, 6] >= 0).all()
+
+
+@compiled
+def test_translations_land_in_the_rows_the_ids_ask_for():
+    table = np.arange(5 * 12, dtype=float).reshape(5, 12)
+    table[:, :9] = np.eye(3).ravel()
+    out = np.empty((3, 7))
+    frame_poses.to_poses(table, np.array([4, 0, 4], dtype=np.intp), out)
+    np.testing.assert_array_equal(out[:, :3], table[[4, 0, 4], 9:])
+    np.testing.assert_array_equal(out[:, 3:], [[0, 0, 0, 1]] * 3)
+
+
+def read_only(array: np.ndarray) -> np.ndarray:
+    array.flags.writeable = False
+    return array
+
+
+@compiled
+@pytest.mark.parametrize('table, ids, out, error', [
+    (np.zeros((2, 12)), np.array([2], dtype=np.intp), np.empty((1, 7)), IndexError),
+    (np.zeros((2, 12)), np.array([-1], dtype=np.intp), np.empty((1, 7)), IndexError),
+    (np.zeros((2, 12)), np.array([0], dtype=np.intp), np.empty((2, 7)), ValueError),
+    (np.zeros((2, 11)), np.array([0], dtype=np.intp), np.empty((1, 7)), ValueError),
+    (np.zeros((2, 12)), np.array([0], dtype=np.int32), np.empty((1, 7)), TypeError),
+    (np.zeros((2, 12), dtype=np.float32), np.array([0], dtype=np.intp), np.empty((1, 7)),
+     TypeError),
+    (np.zeros((2, 12)), np.array([0], dtype=np.intp), np.empty((1, 7))[:, ::-1], ValueError),
+    (np.zeros((2, 12)), np.array([0], dtype=np.intp), read_only(np.empty((1, 7))), ValueError),
+])
+def test_wrong_buffers_are_refused_not_read_past(table, ids, out, error):
+    with pytest.raises(error):
+        frame_poses.to_poses(table, ids, out)

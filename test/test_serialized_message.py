@@ -135,13 +135,14 @@ def test_a_message_whose_values_are_not_last_is_refused():
 
 
 class Recorder:
-    """Stands in for a publisher's raw send and keeps what it was given."""
+    """Stands in for a publisher's raw send and keeps a copy of what it was given."""
 
     def __init__(self):
         self.payloads = []
 
-    def publish(self, payload):
-        self.payloads.append(payload)
+    def publish(self, payload: bytearray):
+        assert isinstance(payload, (bytes, bytearray))
+        self.payloads.append(bytes(payload))
 
 
 @pytest.mark.parametrize('reference_frame', ['LOCAL_WORLD_ALIGNED', 'LOCAL'])

@@ -17,12 +17,15 @@ from conftest import DEMO_URDF, PACKAGE_DIR
 import pytest
 import rclpy
 from rclpy.context import Context
+from wbk_ros.core import frame_poses
 
 
 NESTED = 'WBK_NESTED_COLCON_TEST'
 SOURCES = ['wbk_ros', 'test', 'bench', 'scripts', 'setup.py']
 LICENSE = re.compile(
     r'^# Copyright \d{4} wbk_ros developers\n# SPDX-License-Identifier: Apache-2.0\n')
+C_LICENSE = re.compile(
+    r'^/\*\n \* Copyright \d{4} wbk_ros developers\n \* SPDX-License-Identifier: Apache-2.0\n')
 ROS_PACKAGES = ['rclpy', 'std_msgs', 'geometry_msgs', 'sensor_msgs', 'nav_msgs', 'diagnostic_msgs']
 SYSTEM_KEYS = ['pinocchio', 'python3-numpy', 'python3-yaml', 'python3-pytest',
                'python3-hypothesis', 'ament_flake8', 'ament_pep257']
@@ -48,7 +51,13 @@ def test_pep257():
 
 def test_license_headers():
     missing = [str(p) for p in python_files() if not LICENSE.match(p.read_text())]
-    assert missing == []
+    c_files = sorted((PACKAGE_DIR / 'wbk_ros').rglob('*.c'))
+    missing += [str(p) for p in c_files if not C_LICENSE.match(p.read_text())]
+    assert c_files and missing == []
+
+
+def test_the_compiled_pose_helper_is_built_where_the_tests_run():
+    assert frame_poses.to_poses is not None, 'run `make test` (it builds the extension)'
 
 
 def test_no_print_in_the_node():
@@ -66,6 +75,7 @@ def test_package_xml_is_format_3_with_real_keys():
     for name in ROS_PACKAGES:
         __import__(name)
     assert {d.name for d in package.test_depends} <= set(SYSTEM_KEYS)
+    assert {d.name for d in package.build_depends} == {'python3-dev'}, 'headers for the helper'
 
 
 @pytest.fixture(scope='module')
@@ -73,7 +83,8 @@ def workspace(tmp_path_factory):
     """Build a copy of the package in a fresh colcon workspace."""
     root = tmp_path_factory.mktemp('ws')
     shutil.copytree(PACKAGE_DIR, root / 'src' / 'wbk_ros', ignore=shutil.ignore_patterns(
-        '.venv', '.git', 'build', 'install', 'log', '*.egg-info', '__pycache__', '.*cache'))
+        '.venv', '.git', 'build', 'install', 'log', '*.egg-info', '__pycache__', '.*cache',
+        '*.so'))
     result = colcon(root, 'build')
     assert result.returncode == 0, result.stdout + result.stderr
     return root
@@ -104,6 +115,10 @@ def test_colcon_install_is_found_the_way_ros2_run_finds_it(workspace):
     for executable in ('wbk_node', 'wbk_demo'):
         path = Path(prefix, 'lib', 'wbk_ros', executable)
         assert path.is_file() and os.access(path, os.X_OK)
+    compiled = sourced(workspace, 'python -c "import wbk_ros.core._placements as m; '
+                       'print(m.__file__)"')
+    assert compiled.returncode == 0, compiled.stderr
+    assert compiled.stdout.startswith(prefix), 'the compiled helper is built by colcon'
     started = sourced(workspace, f'{prefix}/lib/wbk_ros/wbk_demo --help')
     assert started.returncode == 0 and '--with-node' in started.stdout
     refused = sourced(workspace, f'{prefix}/lib/wbk_ros/wbk_node --ros-args -p '

@@ -78,15 +78,15 @@ class OutputPipeline:
         sec, nanosec = stamp
         poses = self.poses.framed(world_frame)
         poses.set_stamp(sec, nanosec)
-        poses.values[:] = k.link_poses()
-        send['pub_poses'](poses.serialized())
+        k.write_link_poses(poses.values)
+        send['pub_poses'](poses.buffer)
         com = self.com.framed(world_frame)
         com.set_stamp(sec, nanosec)
         com.values[:] = k.com()
-        send['pub_com'](com.serialized())
+        send['pub_com'](com.buffer)
         if with_jacobian:
             self.jacobian.values[:] = k.contact_jacobian()
-            send['pub_jacobian'](self.jacobian.serialized())
+            send['pub_jacobian'](self.jacobian.buffer)
         self.has_residual = k.has_velocity
         if k.has_velocity:
             self._publish_velocities(k, sec, nanosec, world_frame)
@@ -96,15 +96,15 @@ class OutputPipeline:
         velocity = self.com_velocity.framed(world_frame)
         velocity.set_stamp(sec, nanosec)
         velocity.values[:] = k.com_velocity()
-        send['pub_com_velocity'](velocity.serialized())
+        send['pub_com_velocity'](velocity.buffer)
         self.residual.values.reshape(-1)[:] = k.contact_residual()
-        send['pub_residual'](self.residual.serialized())
+        send['pub_residual'](self.residual.buffer)
         for frame, message, send_twist, twist in zip(
                 self.twist_frames, self.twists, self.send_twists, k.contact_velocities()):
             serialized = message.framed(frame or world_frame)
             serialized.set_stamp(sec, nanosec)
             serialized.values[:] = twist
-            send_twist(serialized.serialized())
+            send_twist(serialized.buffer)
 
     def destroy(self) -> None:
         """Remove the per-contact publishers."""
@@ -113,9 +113,12 @@ class OutputPipeline:
         self.pub_twists, self.send_twists = [], []
 
 
-def raw_sender(publisher: Publisher) -> Callable[[bytes], None]:
+def raw_sender(publisher: Publisher) -> Callable[[bytearray], None]:
     """
     Return the function that publishes CDR bytes on `publisher`, without rclpy's per-call checks.
+
+    It takes bytes or a bytearray (copied as it is published), so a message's own buffer is
+    sent without a copy into `bytes` first.
 
     `Publisher.publish(bytes)` type-checks and takes the handle's use guard on every call, half
     of its cost. The guard keeps a publisher from being destroyed while it publishes; here every

@@ -108,6 +108,7 @@ class SerializedMessage:
         LEADING_FIELDS[msg_type](writer, prototype)
         offset = writer.float64s(markers.size)
         self.buffer = writer.data
+        """The message's CDR bytes (a bytearray), patched in place; publish it as it is."""
         self.values = np.frombuffer(
             self.buffer, dtype='<f8', count=markers.size, offset=offset).reshape(shape)
         """Writable view, of `shape`, of the trailing float64 values inside `buffer`."""

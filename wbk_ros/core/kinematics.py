@@ -21,8 +21,9 @@ class WholeBodyKinematics:
     """
     Runs the Pinocchio work once per state and holds the buffers its results are read from.
 
-    Per update: forward kinematics with velocities, all frame placements, all joint Jacobians,
-    the stacked contact Jacobian `J_c`, the residual `J_c v` and the center of mass.
+    Per update: forward kinematics and all joint Jacobians (one pass), all frame placements, the
+    contact Jacobians and each contact frame's twist `J_c v`. Link poses and the center of mass
+    are computed on first request.
     """
 
     def __init__(self, model: RobotModel, links: Optional[Sequence[str]] = None,
@@ -37,10 +38,13 @@ class WholeBodyKinematics:
         self._link_ids = [_frame_id(model, name, 'link') for name in self.link_names]
         self._contact_ids = [_frame_id(model, name, 'contact frame')
                              for name in self.contact_frames]
-        self._poses = FramePoseReader(self.data, self._link_ids)
+        self._pose_reader = FramePoseReader(self.data, self._link_ids)
         self._jacobians: list = [None] * len(self._contact_ids)
         """The 6 x nv Jacobian of each contact frame at the last update."""
         rows, contacts = self.contact_model.rows, len(self._contact_ids)
+        self._v = np.zeros(model.nv)
+        """The velocity of the last update that had one."""
+        self._com_velocity = np.zeros(3)
         self._velocities = np.zeros((contacts, 6))
         self._velocities_flat = self._velocities.reshape(-1)
         self._constraint_rows = np.array(
@@ -50,11 +54,11 @@ class WholeBodyKinematics:
         self._residual = (self._velocities_flat if self._residual_is_view
                           else np.zeros(rows * contacts))
         self._views = {name: _read_only(array) for name, array in (
-            ('poses', self._poses.poses), ('velocities', self._velocities),
+            ('poses', self._pose_reader.poses), ('velocities', self._velocities),
             ('residual', self._residual))}
         """Read-only views handed out by Kinematics, made once."""
         self._generation = 0
-        self._com_generation = -1
+        self._poses_generation = self._com_generation = -1
 
     @property
     def contact_rows(self) -> int:
@@ -64,31 +68,37 @@ class WholeBodyKinematics:
     def update(self, q: np.ndarray, v: Optional[np.ndarray] = None) -> 'Kinematics':
         """Compute the kinematics of configuration q and, if given, velocity v."""
         model, data, frame = self.model.pin_model, self.data, self.reference_frame
-        if v is None:
-            pin.forwardKinematics(model, data, q)
-        else:
-            pin.forwardKinematics(model, data, q, v)
+        pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
-        pin.computeJointJacobians(model, data)
-        self._poses.read()
         jacobians = self._jacobians
         for k, frame_id in enumerate(self._contact_ids):
             jacobians[k] = pin.getFrameJacobian(model, data, frame_id, frame)
         if v is not None:
-            for jacobian, velocity in zip(jacobians, self._velocities):
-                np.dot(jacobian, v, velocity)
+            velocity = self._v
+            np.copyto(velocity, v)
+            for jacobian, twist in zip(jacobians, self._velocities):
+                np.dot(jacobian, velocity, twist)
             if not self._residual_is_view:
                 self._velocities_flat.take(self._constraint_rows, 0, self._residual, 'clip')
         self._generation += 1
         return Kinematics(self, self._generation, v is not None)
 
-    def _center_of_mass(self, generation: int, with_velocity: bool) -> tuple:
-        """(com, vcom) of this generation, computed on first request (velocity when known)."""
+    def _link_poses(self, generation: int, out: Optional[np.ndarray] = None) -> np.ndarray:
+        """Poses of this generation: into `out` if given, else into the buffer read once."""
+        if out is not None:
+            return self._pose_reader.read(out)
+        if self._poses_generation != generation:
+            self._pose_reader.read()
+            self._poses_generation = generation
+        return self._views['poses']
+
+    def _center_of_mass(self, generation: int) -> tuple:
+        """(com, vcom) of this generation, computed on first request; vcom = J_com v."""
         if self._com_generation != generation:
-            level = pin.KinematicLevel.VELOCITY if with_velocity else pin.KinematicLevel.POSITION
-            pin.centerOfMass(self.model.pin_model, self.data, level, False)
+            jacobian = pin.jacobianCenterOfMass(self.model.pin_model, self.data, False)
+            np.dot(jacobian, self._v, self._com_velocity)
             self._com_generation = generation
-        return self.data.com[0], self.data.vcom[0]
+        return self.data.com[0], self._com_velocity
 
 
 class Kinematics:
@@ -117,7 +127,11 @@ class Kinematics:
 
     def link_poses(self) -> np.ndarray:
         """(N, 7) world poses [x y z qx qy qz qw] of the selected links, in link_names order."""
-        return self._check()._views['poses']
+        return self._check()._link_poses(self._generation)
+
+    def write_link_poses(self, out: np.ndarray) -> np.ndarray:
+        """Write link_poses() into `out`, a C-contiguous (N, 7) float64 array (a message's)."""
+        return self._check()._link_poses(self._generation, out)
 
     def frame_placement(self, name: str) -> pin.SE3:
         """World placement `world_M_frame` of any frame (a copy)."""
@@ -155,13 +169,13 @@ class Kinematics:
 
     def com(self) -> np.ndarray:
         """Center of mass position [m] in the world frame."""
-        return self._check()._center_of_mass(self._generation, self.has_velocity)[0].copy()
+        return self._check()._center_of_mass(self._generation)[0].copy()
 
     def com_velocity(self) -> np.ndarray:
         """Center of mass velocity [m/s] in the world frame."""
         owner = self._check()
         self._require_velocity('CoM velocity')
-        return owner._center_of_mass(self._generation, True)[1].copy()
+        return owner._center_of_mass(self._generation)[1].copy()
 
 
 def _frame_id(model: RobotModel, name: str, role: str) -> int:
