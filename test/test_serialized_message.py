@@ -22,7 +22,13 @@ from test_kinematics import random_state
 from wbk_ros import conversions
 from wbk_ros.core import WholeBodyKinematics
 from wbk_ros.node import WbkNode
-from wbk_ros.serialized_message import FramedMessage, LayoutError, SerializedMessage
+from wbk_ros.serialized_message import (
+    FramedMessage,
+    LayoutError,
+    SerializedMessage,
+    STAMP,
+    STAMP_BYTES,
+)
 
 FLOATS = st.floats(allow_nan=False, width=64)
 FRAMES = st.text(max_size=40)
@@ -77,7 +83,7 @@ def assert_same_bytes(ours: bytes, msg, values: int) -> None:
 
 def patched(framed: FramedMessage, frame: str, stamp: tuple, numbers: np.ndarray) -> bytes:
     message = framed.framed(frame)
-    message.set_stamp(*stamp)
+    message.buffer[STAMP_BYTES] = STAMP.pack(*stamp)
     message.values[:] = numbers
     return message.serialized()
 

@@ -12,7 +12,7 @@ from rclpy.publisher import Publisher
 from wbk_ros import conversions
 from wbk_ros.core import FrameError, RobotModel, RobotState, WholeBodyKinematics
 from wbk_ros.parameters import NodeConfig
-from wbk_ros.serialized_message import FramedMessage, SerializedMessage
+from wbk_ros.serialized_message import FramedMessage, SerializedMessage, STAMP, STAMP_BYTES
 from wbk_ros.topic_names import contact_twist_topic
 
 
@@ -49,6 +49,9 @@ class OutputPipeline:
         self.send = {name: raw_sender(getattr(node, name)) for name in (
             'pub_poses', 'pub_com', 'pub_com_velocity', 'pub_residual', 'pub_jacobian')}
         self.send_twists = [raw_sender(publisher) for publisher in self.pub_twists]
+        self._residual_values = self.residual.values.reshape(-1)
+        self._world_frame: Optional[str] = None
+        """The frame the stamped outputs are laid out for; set by the first publish."""
         self.has_residual = False
         """The last update had velocities, so `residual` holds its J_c v."""
 
@@ -73,15 +76,16 @@ class OutputPipeline:
 
     def publish(self, stamp: tuple, world_frame: str, with_jacobian: bool) -> None:
         """Compute the kinematics of the held state and publish every output, stamped (s, ns)."""
-        send, state = self.send, self.state
+        state, send = self.state, self.send
         k = self.kinematics.update(state.q, state.v if state.has_velocity else None)
-        sec, nanosec = stamp
-        poses = self.poses.framed(world_frame)
-        poses.set_stamp(sec, nanosec)
+        if world_frame != self._world_frame:
+            self._frame_outputs(world_frame)
+        stamp_bytes = STAMP.pack(*stamp)
+        for buffer in self._stamped:
+            buffer[STAMP_BYTES] = stamp_bytes
+        poses, com = self._framed_poses, self._framed_com
         k.write_link_poses(poses.values)
         send['pub_poses'](poses.buffer)
-        com = self.com.framed(world_frame)
-        com.set_stamp(sec, nanosec)
         com.values[:] = k.com()
         send['pub_com'](com.buffer)
         if with_jacobian:
@@ -89,22 +93,31 @@ class OutputPipeline:
             send['pub_jacobian'](self.jacobian.buffer)
         self.has_residual = k.has_velocity
         if k.has_velocity:
-            self._publish_velocities(k, sec, nanosec, world_frame)
+            self._publish_velocities(k)
 
-    def _publish_velocities(self, k, sec: int, nanosec: int, world_frame: str) -> None:
-        send = self.send
-        velocity = self.com_velocity.framed(world_frame)
-        velocity.set_stamp(sec, nanosec)
+    def _publish_velocities(self, k) -> None:
+        send, velocity = self.send, self._framed_com_velocity
         velocity.values[:] = k.com_velocity()
         send['pub_com_velocity'](velocity.buffer)
-        self.residual.values.reshape(-1)[:] = k.contact_residual()
+        self._residual_values[:] = k.contact_residual()
         send['pub_residual'](self.residual.buffer)
-        for frame, message, send_twist, twist in zip(
-                self.twist_frames, self.twists, self.send_twists, k.contact_velocities()):
-            serialized = message.framed(frame or world_frame)
-            serialized.set_stamp(sec, nanosec)
-            serialized.values[:] = twist
-            send_twist(serialized.buffer)
+        for message, send_twist, twist in zip(self._framed_twists, self.send_twists,
+                                              k.contact_velocities()):
+            message.values[:] = twist
+            send_twist(message.buffer)
+
+    def _frame_outputs(self, world_frame: str) -> None:
+        """Lay out the stamped outputs for a new world frame (contact twists in LOCAL excepted)."""
+        self._framed_poses = self.poses.framed(world_frame)
+        self._framed_com = self.com.framed(world_frame)
+        self._framed_com_velocity = self.com_velocity.framed(world_frame)
+        self._framed_twists = [message.framed(frame or world_frame)
+                               for frame, message in zip(self.twist_frames, self.twists)]
+        self._stamped = [message.buffer for message in (
+            self._framed_poses, self._framed_com, self._framed_com_velocity,
+            *self._framed_twists)]
+        """The buffers whose header stamp every update rewrites."""
+        self._world_frame = world_frame
 
     def destroy(self) -> None:
         """Remove the per-contact publishers."""

@@ -25,6 +25,8 @@ STAMP_OFFSET = len(CDR_LITTLE_ENDIAN)
 """A std_msgs/Header, and so its stamp, starts the payload of every stamped message."""
 STAMP = struct.Struct('<iI')
 """builtin_interfaces/Time: int32 sec, uint32 nanosec."""
+STAMP_BYTES = slice(STAMP_OFFSET, STAMP_OFFSET + STAMP.size)
+"""Where a stamped message's stamp lies in its bytes: write STAMP.pack(sec, nanosec) there."""
 UINT32 = struct.Struct('<I')
 MARKER_STAMP = (0x1A2B3C4D, 0x05060708)
 
@@ -116,10 +118,6 @@ class SerializedMessage:
         if (deserialize_message(self.serialized(), msg_type)
                 != deserialize_message(serialize_message(prototype), msg_type)):
             raise LayoutError(f'{msg_type.__name__} laid out as CDR does not read back')
-
-    def set_stamp(self, sec: int, nanosec: int) -> None:
-        """Write the header stamp (stamped messages only)."""
-        STAMP.pack_into(self.buffer, STAMP_OFFSET, sec, nanosec)
 
     def serialized(self) -> bytes:
         """Return the message's CDR bytes."""

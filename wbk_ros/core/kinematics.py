@@ -44,7 +44,8 @@ class WholeBodyKinematics:
         rows, contacts = self.contact_model.rows, len(self._contact_ids)
         self._v = np.zeros(model.nv)
         """The velocity of the last update that had one."""
-        self._com_velocity = np.zeros(3)
+        self._com = np.zeros((2, 3))
+        """Center of mass position and velocity, when last computed."""
         self._velocities = np.zeros((contacts, 6))
         self._velocities_flat = self._velocities.reshape(-1)
         self._constraint_rows = np.array(
@@ -55,7 +56,7 @@ class WholeBodyKinematics:
                           else np.zeros(rows * contacts))
         self._views = {name: _read_only(array) for name, array in (
             ('poses', self._pose_reader.poses), ('velocities', self._velocities),
-            ('residual', self._residual))}
+            ('residual', self._residual), ('com', self._com[0]), ('com_velocity', self._com[1]))}
         """Read-only views handed out by Kinematics, made once."""
         self._generation = 0
         self._poses_generation = self._com_generation = -1
@@ -92,13 +93,14 @@ class WholeBodyKinematics:
             self._poses_generation = generation
         return self._views['poses']
 
-    def _center_of_mass(self, generation: int) -> tuple:
-        """(com, vcom) of this generation, computed on first request; vcom = J_com v."""
+    def _center_of_mass(self, generation: int, view: str) -> np.ndarray:
+        """Return the view `view` (com or com_velocity) of this generation, computed once."""
         if self._com_generation != generation:
             jacobian = pin.jacobianCenterOfMass(self.model.pin_model, self.data, False)
-            np.dot(jacobian, self._v, self._com_velocity)
+            self._com[0] = self.data.com[0]
+            np.dot(jacobian, self._v, self._com[1])
             self._com_generation = generation
-        return self.data.com[0], self._com_velocity
+        return self._views[view]
 
 
 class Kinematics:
@@ -169,13 +171,13 @@ class Kinematics:
 
     def com(self) -> np.ndarray:
         """Center of mass position [m] in the world frame."""
-        return self._check()._center_of_mass(self._generation)[0].copy()
+        return self._check()._center_of_mass(self._generation, 'com')
 
     def com_velocity(self) -> np.ndarray:
         """Center of mass velocity [m/s] in the world frame."""
         owner = self._check()
         self._require_velocity('CoM velocity')
-        return owner._center_of_mass(self._generation)[1].copy()
+        return owner._center_of_mass(self._generation, 'com_velocity')
 
 
 def _frame_id(model: RobotModel, name: str, role: str) -> int:
