@@ -71,6 +71,18 @@ def test_a_repeated_name_list_is_recognised_and_a_changed_one_is_parsed():
     assert_reads_as_rclpy(reader, JointState(name=['a'], position=[5.0]))
 
 
+def test_a_name_list_with_other_padding_bytes_is_the_same_list():
+    reader = JointStateReader()
+    data = bytearray(serialize_message(JointState(name=['a', 'bb'], position=[1.0, 2.0])))
+    names = reader.read(bytes(data)).names
+    assert data[28:32] == b'a\x00\x00\x00', 'the string "a" and its two bytes of padding'
+    data[30:32] = b'\xaa\xbb'
+    assert reader.read(bytes(data)).names is names
+    data[28:29] = b'b'
+    assert reader.read(bytes(data)).names == ('b', 'bb')
+    np.testing.assert_array_equal(reader.read(bytes(data)).positions, [1.0, 2.0])
+
+
 @settings(max_examples=200, deadline=None)
 @given(TEXT, TEXT, st.lists(FLOATS, min_size=13, max_size=13), st.integers(0, 2**31 - 1))
 def test_odometry_reads_as_rclpy_reads_it(frame, child, numbers, sec):

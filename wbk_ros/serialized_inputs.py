@@ -146,6 +146,8 @@ class JointStateReader:
         self._names: tuple = ()
         self._known: Optional[bytes] = None
         """The last name list's bytes, alignment padding zeroed."""
+        self._raw = b''
+        """The last name list's bytes as they came, padding included: most publishers repeat it."""
         self._mask = np.zeros(0, dtype=np.uint8)
         """0 at the name list's padding bytes (publishers leave them unset), 0xFF elsewhere."""
         self._scratch = np.zeros(0, dtype=np.uint8)
@@ -187,9 +189,15 @@ class JointStateReader:
         size = len(self._mask)
         if self._known is None or start + size > len(data):
             return False
+        raw = data[start:start + size]
+        if raw == self._raw:
+            return True
         window = np.frombuffer(data, dtype=np.uint8, count=size, offset=start)
         np.bitwise_and(window, self._mask, out=self._scratch)
-        return self._scratch.tobytes() == self._known
+        if self._scratch.tobytes() != self._known:
+            return False
+        self._raw = raw
+        return True
 
     def _parse_names(self, reader: _Reader) -> tuple:
         start, padding, names = reader.position, [], []
@@ -203,6 +211,7 @@ class JointStateReader:
         self._mask = np.full(len(block), 0xFF, dtype=np.uint8)
         self._mask[padding] = 0
         self._known = (block & self._mask).tobytes()
+        self._raw = block.tobytes()
         self._scratch = np.empty_like(self._mask)
         self._names = tuple(names)
         return self._names

@@ -78,6 +78,8 @@ class RobotState:
         self._velocities_complete = not self._slot_names
         self._mimic = frozenset(model.mimic_joint_names)
         self._layouts: dict = {}
+        self._last_layout: tuple = (None, None)
+        """(names, layout) of the last tuple of names: a reader hands the same tuple again."""
         self.base_known = not model.floating_base
         self._set_base_frame(base_frame or model.root_link)
 
@@ -162,12 +164,16 @@ class RobotState:
         return layout.update
 
     def _layout(self, names: Sequence[str]) -> _NameLayout:
+        if names is self._last_layout[0]:
+            return self._last_layout[1]
         key = tuple(names)
         layout = self._layouts.get(key)
         if layout is None:
             if len(self._layouts) >= MAX_CACHED_LAYOUTS:
                 self._layouts.clear()
             layout = self._layouts[key] = self._build_layout(key)
+        if isinstance(names, tuple):
+            self._last_layout = (names, layout)
         return layout
 
     def _build_layout(self, names: tuple) -> _NameLayout:
@@ -212,7 +218,7 @@ def _values(values: Sequence[float], size: int, what: str) -> Optional[np.ndarra
     array = np.asarray(values, dtype=float)
     if array.shape != (size,):
         raise LengthMismatchError(f'{len(values)} {what} values for {size} joint names')
-    if not np.logical_and.reduce(np.isfinite(array)):
+    if b'\x00' in np.isfinite(array).tobytes():
         raise NonFiniteError(f'joint {what} contains NaN or Inf')
     return array
 
