@@ -75,7 +75,7 @@ def test_a_name_list_with_other_padding_bytes_is_the_same_list():
     reader = JointStateReader()
     data = bytearray(serialize_message(JointState(name=['a', 'bb'], position=[1.0, 2.0])))
     names = reader.read(bytes(data)).names
-    assert data[28:32] == b'a\x00\x00\x00', 'the string "a" and its two bytes of padding'
+    assert data[24:30] == b'\x02\x00\x00\x00a\x00', 'the string "a", then two bytes of padding'
     data[30:32] = b'\xaa\xbb'
     assert reader.read(bytes(data)).names is names
     data[28:29] = b'b'

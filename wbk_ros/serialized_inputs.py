@@ -111,6 +111,17 @@ class _Layout(NamedTuple):
     position_count: int
     velocities_count: int
     velocity_count: int
+    positions_at: int
+    velocities_at: int
+    """Where the float64 values start."""
+
+    @classmethod
+    def of(cls, size: int, names: int, positions_count: int, position_count: int,
+           velocities_count: int, velocity_count: int) -> '_Layout':
+        """Build the layout, working out where each array's values start."""
+        return cls(size, names, positions_count, position_count, velocities_count,
+                   velocity_count, _doubles_offset(positions_count, position_count),
+                   _doubles_offset(velocities_count, velocity_count))
 
     def matches(self, data: bytes) -> bool:
         """Tell whether `data`, of a name list checked apart, has its parts where these are."""
@@ -122,21 +133,18 @@ class _Layout(NamedTuple):
                 and UINT32.unpack_from(data, self.velocities_count)[0] == self.velocity_count)
 
     def positions(self, data: bytes) -> np.ndarray:
-        return _doubles_after(data, self.positions_count, self.position_count)
+        return np.frombuffer(data, dtype='<f8', count=self.position_count,
+                             offset=self.positions_at)
 
     def velocities(self, data: bytes) -> np.ndarray:
-        return _doubles_after(data, self.velocities_count, self.velocity_count)
+        return np.frombuffer(data, dtype='<f8', count=self.velocity_count,
+                             offset=self.velocities_at)
 
 
 def _doubles_offset(count_at: int, count: int) -> int:
     """Return where a float64 sequence's values start: after its count, 8-aligned when any."""
     start = count_at + 4
     return start + -(start - STAMP_OFFSET) % 8 if count else start
-
-
-def _doubles_after(data: bytes, count_at: int, count: int) -> np.ndarray:
-    """Return the float64s of a sequence whose count is at `count_at`."""
-    return np.frombuffer(data, dtype='<f8', count=count, offset=_doubles_offset(count_at, count))
 
 
 class JointStateReader:
@@ -175,8 +183,8 @@ class JointStateReader:
         positions = reader.float64s()
         velocities_at = reader.aligned(4)
         velocities = reader.float64s()
-        self._layout = _Layout(len(data), names_at, positions_at, len(positions), velocities_at,
-                               len(velocities))
+        self._layout = _Layout.of(len(data), names_at, positions_at, len(positions),
+                                  velocities_at, len(velocities))
         return JointMessage(sec, nanosec, self._names, positions, velocities)
 
     def _names_match(self, data: bytes, start: int) -> bool:

@@ -150,13 +150,13 @@ class RobotState:
                 angles = pos[layout.msg_unbounded]
                 q[layout.q_cos] = np.cos(angles)
                 q[layout.q_cos + 1] = np.sin(angles)
-            self._position_known[layout.slots] = True
             if not self._joints_complete:
+                self._position_known[layout.slots] = True
                 self._joints_complete = bool(np.logical_and.reduce(self._position_known))
         if vel is not None:
             self.v[layout.v_all] = vel[layout.msg_all]
-            self._velocity_known[layout.slots] = True
             if not self._velocities_complete:
+                self._velocity_known[layout.slots] = True
                 self._velocities_complete = bool(np.logical_and.reduce(self._velocity_known))
         elif layout.drives_joints:
             self._velocity_known[layout.slots] = False
