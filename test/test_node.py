@@ -147,6 +147,7 @@ def test_each_bad_message_is_counted_and_the_next_good_one_answered(talos_harnes
         ('zero_quaternion', odometry([0, 0, 1, 0, 0, 0, 0], zero(6), 'base_link', 2.6), None),
         ('non_finite', odometry([0, 0, math.inf, 0, 0, 0, 1], zero(6), 'base_link', 2.6), None),
         ('wrong_child_frame', odometry(q[:7], v[:6], 'imu_link', 2.6), None),
+        ('out_of_range', None, joint_state(joints.name[:1], [0.0], [1.5e308], 2.6)),
     ]
     for reason, bad_odom, bad_joints in bad:
         before = h.node.health.rejected[reason]
@@ -159,6 +160,7 @@ def test_each_bad_message_is_counted_and_the_next_good_one_answered(talos_harnes
     assert values['rejected: length_mismatch'] == '1'
     assert values['rejected: zero_quaternion'] == '1'
     assert values['rejected: wrong_child_frame'] == '1'
+    assert values['rejected: out_of_range'] == '1'
 
 
 def test_joint_states_without_velocities_give_poses_but_no_residuals(talos_harness, talos):

@@ -12,6 +12,7 @@ from wbk_ros.core import (
     LengthMismatchError,
     NonFiniteError,
     NonUnitQuaternionError,
+    OutOfRangeError,
     RobotModel,
     RobotState,
     ZeroQuaternionError,
@@ -92,6 +93,9 @@ def test_base_frame_pose_converts_to_the_root(model):
     (lambda s: s.set_joints(['j_rev'], [0.0], [math.inf]), NonFiniteError),
     (lambda s: s.set_base([0, 0, math.nan], [0, 0, 0, 1], [0, 0, 0], [0, 0, 0]), NonFiniteError),
     (lambda s: s.set_base([0, 0, 0], [0, 0, 0, 1], [0, 0, 0], [0, -math.inf, 0]), NonFiniteError),
+    (lambda s: s.set_joints(['j_rev'], [0.0], [1.5e308]), OutOfRangeError),
+    (lambda s: s.set_joints(['j_rev'], [-2e12]), OutOfRangeError),
+    (lambda s: s.set_base([0, 0, 1e13], [0, 0, 0, 1], [0, 0, 0], [0, 0, 0]), OutOfRangeError),
     (lambda s: s.set_base([0, 0, 0], [0, 0, 0, 0], [0, 0, 0], [0, 0, 0]), ZeroQuaternionError),
     (lambda s: s.set_base([0, 0, 0], [0, 0, 0, 2], [0, 0, 0], [0, 0, 0]), NonUnitQuaternionError),
 ])

@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """Property-based: whatever a joint state or odometry holds, only rejection errors escape."""
 from conftest import fixture_urdf
-from hypothesis import given, settings, strategies as st
+from hypothesis import example, given, settings, strategies as st
 import numpy as np
 import pytest
 from wbk_ros.core import RobotModel, RobotState, StateError, WholeBodyKinematics
@@ -22,6 +22,7 @@ def assert_finite(state: RobotState) -> None:
 
 @settings(max_examples=300, deadline=None)
 @given(st.lists(st.tuples(st.lists(NAMES, max_size=5), VECTOR, VECTOR), max_size=6))
+@example([(['j_rev', 'j_rev'], [], [0.0, 1.4980776123852633e+308])])
 def test_joint_messages_only_raise_state_errors_and_keep_state_finite(messages):
     state = RobotState(CLOSED)
     kinematics = WholeBodyKinematics(CLOSED, contact_frames=['tip'])

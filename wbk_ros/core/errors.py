@@ -37,6 +37,12 @@ class NonFiniteError(StateError):
     reason = 'non_finite'
 
 
+class OutOfRangeError(StateError):
+    """An input value is finite but larger in magnitude than any robot reaches."""
+
+    reason = 'out_of_range'
+
+
 class ZeroQuaternionError(StateError):
     """An orientation quaternion has (near) zero norm."""
 

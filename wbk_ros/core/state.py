@@ -14,6 +14,7 @@ from wbk_ros.core.errors import (
     LengthMismatchError,
     NonFiniteError,
     NonUnitQuaternionError,
+    OutOfRangeError,
     ZeroQuaternionError,
 )
 from wbk_ros.core.model import JointKind, RobotModel
@@ -21,6 +22,9 @@ from wbk_ros.core.model import JointKind, RobotModel
 QUATERNION_NORM_TOLERANCE = 1e-3
 """A quaternion with |norm - 1| below this is normalized; above it is refused."""
 ZERO_NORM = 1e-6
+MAX_MAGNITUDE = 1e12
+"""Largest accepted |value| [m, rad, m/s, rad/s]: beyond any robot, and far from overflowing
+the products the kinematics take of it (found by a property test: v = 1.5e308 made J v inf)."""
 MAX_CACHED_LAYOUTS = 32
 """Distinct name lists remembered; real publishers send one or a few."""
 
@@ -121,6 +125,8 @@ class RobotState:
             raise LengthMismatchError('base pose needs 3 + 4 values and twist 3 + 3')
         if not all(map(math.isfinite, pose + twist)):
             raise NonFiniteError('base pose or twist contains NaN or Inf')
+        if max(map(abs, pose + twist)) > MAX_MAGNITUDE:
+            raise OutOfRangeError(f'base pose or twist has a value beyond {MAX_MAGNITUDE:g}')
         quaternion = _unit_quaternion(pose[3:])
         if self._base_is_root:
             self.q[0:3] = pose[:3]
@@ -212,14 +218,16 @@ def _index(positions: list) -> Index:
 
 
 def _values(values: Sequence[float], size: int, what: str) -> Optional[np.ndarray]:
-    """Message array as floats, None if absent; refuses wrong lengths and NaN/Inf."""
+    """Message array as floats, None if absent; refuses wrong lengths, NaN/Inf and huge values."""
     if len(values) == 0:
         return None
     array = np.asarray(values, dtype=float)
     if array.shape != (size,):
         raise LengthMismatchError(f'{len(values)} {what} values for {size} joint names')
-    if b'\x00' in np.isfinite(array).tobytes():
-        raise NonFiniteError(f'joint {what} contains NaN or Inf')
+    if b'\x00' in (np.abs(array) <= MAX_MAGNITUDE).tobytes():
+        if b'\x00' in np.isfinite(array).tobytes():
+            raise NonFiniteError(f'joint {what} contains NaN or Inf')
+        raise OutOfRangeError(f'joint {what} has a value beyond {MAX_MAGNITUDE:g}')
     return array
 
 
