@@ -43,9 +43,10 @@ def cpu_seconds(pid: int) -> float:
 
 
 def target_command(kind: str, executor: str, urdf: Path, contacts: list, poses: int) -> list:
-    if kind == 'relay':
+    """Command of the process under test: 'node', 'relay' or 'raw relay'."""
+    if kind in ('relay', 'raw relay'):
         return [sys.executable, str(HERE / 'relay.py'), '--executor', executor,
-                '--poses', str(poses)]
+                '--poses', str(poses), *(['--raw'] if kind == 'raw relay' else [])]
     return [str(Path(sys.executable).parent / 'wbk_node'), '--executor', executor,
             '--ros-args', '-p', f'urdf_path:={urdf}',
             '-p', f'contact_frames:=[{", ".join(contacts)}]']

@@ -4,7 +4,9 @@
 Transport floor for the end-to-end stage: receives JointState and publishes a pre-built PoseArray.
 
 It subscribes and publishes like wbk_node (same node name, topics and QoS) and computes nothing:
-the PoseArray of `--poses` poses is built once and only its stamp is copied from the input.
+the PoseArray of `--poses` poses is built once and only its stamp is copied from the input. With
+`--raw` it neither deserializes nor serializes: the JointState's stamp bytes are copied into the
+PoseArray's CDR bytes, which are published as they are (the bare transport).
 """
 
 import argparse
@@ -14,11 +16,14 @@ from geometry_msgs.msg import PoseArray
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
+from rclpy.serialization import serialize_message
 from sensor_msgs.msg import JointState
 
 from wbk_ros import conversions
 from wbk_ros.executors import EXECUTORS, make_executor, spin_until_shutdown
 from wbk_ros.node import INPUT_QOS, OUTPUT_QOS
+from wbk_ros.output_pipeline import raw_sender
+from wbk_ros.serialized_message import STAMP_BYTES
 
 
 class Relay(Node):
@@ -36,14 +41,32 @@ class Relay(Node):
         self.pub.publish(self.msg)
 
 
+class RawRelay(Node):
+    """Answers every joint state's bytes with the same PoseArray bytes, stamp copied across."""
+
+    def __init__(self, poses: int):
+        super().__init__('wbk')
+        msg = conversions.pose_array(poses)
+        msg.header.frame_id = 'odom'
+        self.buffer = bytearray(serialize_message(msg))
+        self.send = raw_sender(self.create_publisher(PoseArray, '~/link_poses', OUTPUT_QOS))
+        self.create_subscription(JointState, 'joint_states', self._on_joint_state, INPUT_QOS,
+                                 raw=True)
+
+    def _on_joint_state(self, data: bytes) -> None:
+        self.buffer[STAMP_BYTES] = data[STAMP_BYTES]
+        self.send(self.buffer)
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument('--executor', choices=sorted(EXECUTORS), default='single')
     parser.add_argument('--poses', type=int, default=60)
+    parser.add_argument('--raw', action='store_true', help='CDR in, CDR out')
     options = parser.parse_args(rclpy.utilities.remove_ros_args(sys.argv)[1:])
     rclpy.init()
     executor = make_executor(options.executor)
-    executor.add_node(Relay(options.poses))
+    executor.add_node((RawRelay if options.raw else Relay)(options.poses))
     try:
         spin_until_shutdown(executor)
     except (KeyboardInterrupt, ExternalShutdownException):

@@ -163,7 +163,7 @@ def scaling(rng) -> dict:
 
 
 def end_to_end_stage(seconds: float = 10.0) -> dict:
-    """Stage 5 on Talos, 2 contacts: node and relay, each spun by both executors."""
+    """Stage 5 on Talos, 2 contacts: node and relay under both executors, the raw relay once."""
     from wbk_ros.executors import DEFAULT_EXECUTOR
     path, _, contacts = ROBOTS['talos']
     model = RobotModel.from_file(robot_urdf(path))
@@ -171,11 +171,12 @@ def end_to_end_stage(seconds: float = 10.0) -> dict:
     driver_inputs = (list(names), positions.tolist(), velocities.tolist(),
                      odometry(q[:7], v[:6], 'base_link'))
     result = {}
-    for executor in dict.fromkeys((DEFAULT_EXECUTOR, 'single')):
-        for kind in ('relay', 'node'):
-            result[f'{kind} {executor}'] = end_to_end.run(
-                kind, executor, driver_inputs, robot_urdf(path), contacts[:2],
-                len(model.link_names), seconds)
+    runs = [(kind, DEFAULT_EXECUTOR) for kind in ('relay', 'node', 'raw relay')]
+    runs += [(kind, 'single') for kind in ('relay', 'node') if DEFAULT_EXECUTOR != 'single']
+    for kind, executor in runs:
+        result[f'{kind} {executor}'] = end_to_end.run(
+            kind, executor, driver_inputs, robot_urdf(path), contacts[:2],
+            len(model.link_names), seconds)
     return result
 
 
@@ -183,11 +184,17 @@ def print_end_to_end(result: dict) -> None:
     print(f'{"end to end, 1 kHz":<18}{"p50 us":>9}{"p99 us":>9}{"rate Hz":>9}{"lost":>6}'
           f'{"CPU %":>7}{"p50/relay":>11}{"CPU/relay":>11}')
     for name, row in result.items():
-        relay = result['relay ' + name.split()[1]]
+        relay = result['relay ' + name.split()[-1]]
         print(f'{name:<18}{row["p50_us"]:>9.0f}{row["p99_us"]:>9.0f}{row["rate_hz"]:>9.1f}'
               f'{row["lost"]:>6}{row["cpu_percent"]:>7.1f}'
               f'{row["p50_us"] / relay["p50_us"]:>11.2f}'
               f'{row["cpu_percent"] / relay["cpu_percent"]:>11.2f}')
+    for name, raw in result.items():
+        if name.startswith('raw relay '):
+            node = result['node ' + name.split()[-1]]
+            print(f'node {name.split()[-1]} against the raw relay (bare transport): '
+                  f'p50 {node["p50_us"] / raw["p50_us"]:.2f}x, '
+                  f'CPU {node["cpu_percent"] / raw["cpu_percent"]:.2f}x')
 
 
 def main() -> int:

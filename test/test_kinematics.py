@@ -218,6 +218,20 @@ def test_com_matches_a_mass_weighted_sum(talos):
     assert k.com_velocity() == pytest.approx((plus - minus) / (2 * EPS), abs=1e-6)
 
 
+def test_poses_are_read_for_each_update_into_either_buffer(talos):
+    rng = np.random.default_rng(8)
+    wbk = WholeBodyKinematics(talos)
+    for _ in range(3):
+        q, v = random_state(talos, rng)
+        k = wbk.update(q, v)
+        expected = WholeBodyKinematics(talos).update(q).link_poses()
+        out = np.empty((len(talos.link_names), 7))
+        assert k.write_link_poses(out) is out
+        np.testing.assert_array_equal(out, expected)
+        np.testing.assert_array_equal(k.link_poses(), expected)
+        assert not k.link_poses().flags.writeable
+
+
 def test_earlier_kinematics_go_stale(talos):
     wbk = WholeBodyKinematics(talos)
     first = wbk.update(pin.neutral(talos.pin_model))

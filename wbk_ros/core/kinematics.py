@@ -109,7 +109,7 @@ class Kinematics:
 
     Arrays returned are copies or read-only views of numpy buffers the next update overwrites:
     copy to keep. They never point into Pinocchio's memory, so they stay valid after their owner
-    is gone. Derived quantities (CoM, the stacked J_c) are computed when asked for.
+    is gone. Link poses, the CoM and the stacked J_c are computed when first asked for.
     """
 
     def __init__(self, owner: WholeBodyKinematics, generation: int, has_velocity: bool):
