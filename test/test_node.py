@@ -86,6 +86,18 @@ def test_talos_poses_residuals_stamps_and_frames(talos_harness, talos):
         np.testing.assert_allclose(got, expected, atol=1e-12)
 
 
+def test_a_new_odometry_frame_re_frames_every_stamped_output(talos_harness, talos):
+    h = talos_harness
+    twist = h.subscribe(TwistStamped, f'wbk/contacts/{CONTACTS[0]}/twist')
+    q, v, odom, joints = talos_inputs(talos)
+    for frame, at in (('odom', 2.5), ('map', 2.6), ('odom', 2.7)):
+        odom = odometry(q[:7], v[:6], 'base_link', at, frame=frame)
+        poses = h.send(odom, joint_state(joints.name, joints.position, joints.velocity, at))
+        assert (poses.header.frame_id, poses.header.stamp) == (frame, odom.header.stamp)
+        assert h.spin_until(lambda: twist and twist[-1].header.stamp == odom.header.stamp)
+        assert twist[-1].header.frame_id == frame
+
+
 def test_demo_stance_residual_stays_zero_through_a_step_while_the_swing_foot_moves():
     model = RobotModel.from_file(DEMO_URDF)
     gait = SteppingGait(model)
