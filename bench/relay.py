@@ -26,13 +26,19 @@ from wbk_ros.output_pipeline import raw_sender
 from wbk_ros.serialized_message import STAMP_BYTES
 
 
+def prebuilt_poses(poses: int) -> PoseArray:
+    """Build the PoseArray every answer carries: `poses` poses in the odom frame."""
+    msg = conversions.pose_array(poses)
+    msg.header.frame_id = 'odom'
+    return msg
+
+
 class Relay(Node):
     """Answers every joint state with the same PoseArray, stamped like the input."""
 
     def __init__(self, poses: int):
         super().__init__('wbk')
-        self.msg = conversions.pose_array(poses)
-        self.msg.header.frame_id = 'odom'
+        self.msg = prebuilt_poses(poses)
         self.pub = self.create_publisher(PoseArray, '~/link_poses', OUTPUT_QOS)
         self.create_subscription(JointState, 'joint_states', self._on_joint_state, INPUT_QOS)
 
@@ -46,9 +52,7 @@ class RawRelay(Node):
 
     def __init__(self, poses: int):
         super().__init__('wbk')
-        msg = conversions.pose_array(poses)
-        msg.header.frame_id = 'odom'
-        self.buffer = bytearray(serialize_message(msg))
+        self.buffer = bytearray(serialize_message(prebuilt_poses(poses)))
         self.send = raw_sender(self.create_publisher(PoseArray, '~/link_poses', OUTPUT_QOS))
         self.create_subscription(JointState, 'joint_states', self._on_joint_state, INPUT_QOS,
                                  raw=True)

@@ -131,13 +131,13 @@ class FramedMessage:
                  shape: tuple):
         self._build, self._fill, self._shape = build, fill, shape
         self._frame_id: Optional[str] = None
-        self.message: Optional[SerializedMessage] = None
+        self._message: Optional[SerializedMessage] = None
 
     def framed(self, frame_id: str) -> SerializedMessage:
         """Return the serialized message with `frame_id` in its header."""
         if frame_id != self._frame_id:
             prototype = self._build()
             prototype.header.frame_id = frame_id
-            self.message = SerializedMessage(prototype, self._fill, self._shape)
+            self._message = SerializedMessage(prototype, self._fill, self._shape)
             self._frame_id = frame_id
-        return self.message
+        return self._message

@@ -53,7 +53,6 @@ class FramePoseReader:
     def __init__(self, data: pin.Data, frame_ids: Sequence[int]):
         self._data = data
         """Kept alive: the placement table views its memory."""
-        self._frame_ids = list(frame_ids)
         self._table = placement_table(data) if to_poses is not None else None
         self._ids = np.asarray(frame_ids, dtype=np.intp)
         self.poses = np.zeros((len(frame_ids), 7))
@@ -71,7 +70,7 @@ class FramePoseReader:
             to_poses(self._table, self._ids, out)
             return out
         placements = self._data.oMf
-        for row, frame_id in zip(out, self._frame_ids):
+        for row, frame_id in zip(out, self._ids.tolist()):
             row[:] = pin.SE3ToXYZQUATtuple(placements[frame_id])
             if row[6] < 0:
                 row[3:] *= -1

@@ -123,9 +123,10 @@ class RobotState:
         twist = (*linear, *angular)
         if len(pose) != 7 or len(twist) != 6:
             raise LengthMismatchError('base pose needs 3 + 4 values and twist 3 + 3')
-        if not all(map(math.isfinite, pose + twist)):
+        values = pose + twist
+        if not all(map(math.isfinite, values)):
             raise NonFiniteError('base pose or twist contains NaN or Inf')
-        if max(map(abs, pose + twist)) > MAX_MAGNITUDE:
+        if max(map(abs, values)) > MAX_MAGNITUDE:
             raise OutOfRangeError(f'base pose or twist has a value beyond {MAX_MAGNITUDE:g}')
         quaternion = _unit_quaternion(pose[3:])
         if self._base_is_root:
