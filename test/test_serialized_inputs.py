@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
-from wbk_ros.serialized_inputs import JointStateReader, MalformedMessageError, read_odometry
+from wbk_ros.serialized_inputs import JointStateReader, MalformedMessageError, OdometryReader
 
 FLOATS = st.floats(allow_nan=False, width=64)
 TEXT = st.text(max_size=30)
@@ -83,9 +83,7 @@ def test_a_name_list_with_other_padding_bytes_is_the_same_list():
     np.testing.assert_array_equal(reader.read(bytes(data)).positions, [1.0, 2.0])
 
 
-@settings(max_examples=200, deadline=None)
-@given(TEXT, TEXT, st.lists(FLOATS, min_size=13, max_size=13), st.integers(0, 2**31 - 1))
-def test_odometry_reads_as_rclpy_reads_it(frame, child, numbers, sec):
+def odometry_message(frame: str, child: str, numbers: list, sec: int) -> Odometry:
     msg = Odometry()
     msg.header.frame_id, msg.child_frame_id, msg.header.stamp.sec = frame, child, sec
     pose, twist = msg.pose.pose, msg.twist.twist
@@ -94,19 +92,39 @@ def test_odometry_reads_as_rclpy_reads_it(frame, child, numbers, sec):
     twist.linear.x, twist.linear.y, twist.linear.z = numbers[7:10]
     twist.angular.x, twist.angular.y, twist.angular.z = numbers[10:]
     msg.pose.covariance = np.full(36, 7.0)
-    data = serialize_message(msg)
-    expected = deserialize_message(data, Odometry)
-    got = read_odometry(data)
-    assert (got.frame_id, got.child_frame_id) == (expected.header.frame_id,
-                                                  expected.child_frame_id)
-    assert (got.sec, got.nanosec) == (sec, 0)
-    assert got.position + got.orientation + got.linear + got.angular == tuple(numbers)
+    return msg
+
+
+ODOMETRY_READER = OdometryReader()
+"""One reader for every example: frames repeat and change from one to the next."""
+
+
+@settings(max_examples=200, deadline=None)
+@given(TEXT, TEXT, st.lists(FLOATS, min_size=13, max_size=13), st.integers(0, 2**31 - 1))
+def test_odometry_reads_as_rclpy_reads_it(frame, child, numbers, sec):
+    for values, stamp in ((numbers, sec), (numbers[::-1], sec // 2)):
+        data = serialize_message(odometry_message(frame, child, values, stamp))
+        expected = deserialize_message(data, Odometry)
+        got = ODOMETRY_READER.read(data)
+        assert (got.frame_id, got.child_frame_id) == (expected.header.frame_id,
+                                                      expected.child_frame_id)
+        assert (got.sec, got.nanosec) == (stamp, 0)
+        assert got.position + got.orientation + got.linear + got.angular == tuple(values)
+
+
+def test_odometry_naming_other_frames_of_the_same_length_is_read_afresh():
+    reader = OdometryReader()
+    numbers = [float(i) for i in range(13)]
+    reader.read(serialize_message(odometry_message('odom', 'base', numbers, 1)))
+    got = reader.read(serialize_message(odometry_message('map_', 'body', numbers[::-1], 2)))
+    assert (got.frame_id, got.child_frame_id, got.sec) == ('map_', 'body', 2)
+    assert got.position + got.orientation + got.linear + got.angular == tuple(numbers[::-1])
 
 
 @pytest.mark.parametrize('msg, read', [
     (JointState(name=['left', 'right'], position=[1.0, 2.0], velocity=[3.0, 4.0]),
      JointStateReader().read),
-    (Odometry(child_frame_id='base_link'), read_odometry)])
+    (Odometry(child_frame_id='base_link'), OdometryReader().read)])
 def test_every_truncation_is_refused_as_malformed(msg, read):
     data = serialize_message(msg)
     refused = 0

@@ -32,6 +32,13 @@ def test_joints_by_name_in_any_order_and_continuous_as_cos_sin(model):
     assert state.joints_complete
 
 
+def test_values_each_within_the_bound_are_taken_whatever_their_sum(model):
+    state = RobotState(model)
+    state.set_joints(('j_rev', 'j_pri', 'j_cont'), (9e11, -9e11, 0.0), (9e11, 9e11, -9e11))
+    assert state.q[7:9].tolist() == [9e11, -9e11]
+    assert state.v[6:].tolist() == [9e11, 9e11, -9e11]
+
+
 def test_partial_updates_merge_and_report_missing_joints(model):
     state = RobotState(model)
     state.set_joints(['j_rev'], [0.5])
@@ -95,6 +102,8 @@ def test_base_frame_pose_converts_to_the_root(model):
     (lambda s: s.set_base([0, 0, 0], [0, 0, 0, 1], [0, 0, 0], [0, -math.inf, 0]), NonFiniteError),
     (lambda s: s.set_joints(['j_rev'], [0.0], [1.5e308]), OutOfRangeError),
     (lambda s: s.set_joints(['j_rev'], [-2e12]), OutOfRangeError),
+    (lambda s: s.set_joints(('j_rev', 'j_pri'), (0.0, math.nan)), NonFiniteError),
+    (lambda s: s.set_joints(('j_rev', 'j_pri'), (1e308, 1e308)), OutOfRangeError),
     (lambda s: s.set_base([0, 0, 1e13], [0, 0, 0, 1], [0, 0, 0], [0, 0, 0]), OutOfRangeError),
     (lambda s: s.set_base([0, 0, 0], [0, 0, 0, 0], [0, 0, 0], [0, 0, 0]), ZeroQuaternionError),
     (lambda s: s.set_base([0, 0, 0], [0, 0, 0, 2], [0, 0, 0], [0, 0, 0]), NonUnitQuaternionError),

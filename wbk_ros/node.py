@@ -26,7 +26,7 @@ from wbk_ros.core import ConfigError, FrameError, ModelError, RobotModel, StateE
 from wbk_ros.diagnostics_report import DiagnosticsReport
 from wbk_ros.health import DurationStats, InputHealth
 from wbk_ros.output_pipeline import OutputPipeline
-from wbk_ros.serialized_inputs import JointStateReader, MalformedMessageError, read_odometry
+from wbk_ros.serialized_inputs import JointStateReader, MalformedMessageError, OdometryReader
 
 INPUT_DEPTH = 50
 """Inputs queued while a callback runs: 50 ms at 1 kHz; a flood waits behind 50 at most."""
@@ -72,6 +72,7 @@ class WbkNode(Node):
         self.pending_stamp = None
         self._create_publishers()
         self.joint_reader = JointStateReader()
+        self.odometry_reader = OdometryReader()
         self.create_subscription(Odometry, 'odom', self._on_odometry, INPUT_QOS, raw=True)
         self.create_subscription(JointState, 'joint_states', self._on_joint_state, INPUT_QOS,
                                  raw=True)
@@ -150,7 +151,7 @@ class WbkNode(Node):
         if pipeline is None or not self.config.floating_base:
             return
         try:
-            msg = read_odometry(data)
+            msg = self.odometry_reader.read(data)
         except MalformedMessageError as error:
             self._reject('malformed', f'odometry refused: {error}')
             return

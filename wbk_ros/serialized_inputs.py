@@ -7,7 +7,8 @@ Turning each message into Python objects costs rclpy more than the kinematics: a
 JointState at 1 kHz and Odometry at 500 Hz took 12 % of a core before any callback ran. Only
 the fields the node uses are read. A joint message's name list is the same message after
 message, so its bytes are compared with the last list's and parsed only when they differ; a
-message of the same shape as the last one is read at the offsets found then.
+message of the same shape as the last one is read at the offsets found then. An Odometry naming
+the same frames as the last one has its pose and twist where that one had them.
 """
 
 import struct
@@ -20,9 +21,9 @@ from wbk_ros.serialized_message import STAMP, STAMP_OFFSET
 UINT32 = struct.Struct('<I')
 FRAME_ID = STAMP_OFFSET + STAMP.size
 """Where a stamped message's header frame_id (its length first) starts."""
-POSE = struct.Struct('<7d')
-TWIST = struct.Struct('<6d')
 COVARIANCE_BYTES = 36 * 8
+POSE_AND_TWIST = struct.Struct(f'<7d{COVARIANCE_BYTES}x6d')
+"""An Odometry's pose, its covariance (skipped) and its twist: one block after the frames."""
 
 
 class MalformedMessageError(ValueError):
@@ -35,8 +36,8 @@ class JointMessage(NamedTuple):
     sec: int
     nanosec: int
     names: tuple
-    positions: np.ndarray
-    velocities: np.ndarray
+    positions: tuple
+    velocities: tuple
 
 
 class OdometryMessage(NamedTuple):
@@ -86,15 +87,12 @@ class _Reader:
     def skip_string(self) -> None:
         self._take(self.uint32())
 
-    def float64s(self) -> np.ndarray:
+    def float64s(self) -> tuple:
         count_at = self.aligned(4)
         count = self.uint32()
         self.position = _doubles_offset(count_at, count)
-        return np.frombuffer(self.data, dtype='<f8', count=count, offset=self._take(8 * count))
-
-    def unpack(self, layout: struct.Struct) -> tuple:
-        self.align(8)
-        return layout.unpack_from(self.data, self._take(layout.size))
+        start = self._take(8 * count)
+        return _doubles(count).unpack_from(self.data, start)
 
 
 class _Layout(NamedTuple):
@@ -114,6 +112,8 @@ class _Layout(NamedTuple):
     positions_at: int
     velocities_at: int
     """Where the float64 values start."""
+    position_values: struct.Struct
+    velocity_values: struct.Struct
 
     @classmethod
     def of(cls, size: int, names: int, positions_count: int, position_count: int,
@@ -121,7 +121,8 @@ class _Layout(NamedTuple):
         """Build the layout, working out where each array's values start."""
         return cls(size, names, positions_count, position_count, velocities_count,
                    velocity_count, _doubles_offset(positions_count, position_count),
-                   _doubles_offset(velocities_count, velocity_count))
+                   _doubles_offset(velocities_count, velocity_count), _doubles(position_count),
+                   _doubles(velocity_count))
 
     def matches(self, data: bytes) -> bool:
         """Tell whether `data`, of a name list checked apart, has its parts where these are."""
@@ -132,13 +133,16 @@ class _Layout(NamedTuple):
                 and UINT32.unpack_from(data, self.positions_count)[0] == self.position_count
                 and UINT32.unpack_from(data, self.velocities_count)[0] == self.velocity_count)
 
-    def positions(self, data: bytes) -> np.ndarray:
-        return np.frombuffer(data, dtype='<f8', count=self.position_count,
-                             offset=self.positions_at)
+    def positions(self, data: bytes) -> tuple:
+        return self.position_values.unpack_from(data, self.positions_at)
 
-    def velocities(self, data: bytes) -> np.ndarray:
-        return np.frombuffer(data, dtype='<f8', count=self.velocity_count,
-                             offset=self.velocities_at)
+    def velocities(self, data: bytes) -> tuple:
+        return self.velocity_values.unpack_from(data, self.velocities_at)
+
+
+def _doubles(count: int) -> struct.Struct:
+    """Return the layout of `count` little-endian float64 values."""
+    return struct.Struct(f'<{count}d')
 
 
 def _doubles_offset(count_at: int, count: int) -> int:
@@ -225,19 +229,56 @@ class JointStateReader:
         return self._names
 
 
-def read_odometry(data: bytes) -> OdometryMessage:
-    """Return the stamp, frames, pose and twist of a serialized Odometry."""
-    if len(data) < FRAME_ID:
-        raise MalformedMessageError(f'{len(data)} bytes cannot hold an Odometry')
-    sec, nanosec = STAMP.unpack_from(data, STAMP_OFFSET)
-    reader = _Reader(data, FRAME_ID)
-    frame_id = reader.string()
-    child_frame_id = reader.string()
-    pose = reader.unpack(POSE)
-    reader.position += COVARIANCE_BYTES
-    twist = reader.unpack(TWIST)
-    reader.position += COVARIANCE_BYTES
-    if reader.position > len(data):
-        raise MalformedMessageError(f'message ends at byte {len(data)}, {reader.position} needed')
-    return OdometryMessage(sec, nanosec, frame_id, child_frame_id, pose[:3], pose[3:],
-                           twist[:3], twist[3:])
+class _OdometryLayout(NamedTuple):
+    """Where one Odometry's frame names ended and its pose began; valid while they repeat."""
+
+    size: int
+    frame_id: bytes
+    """The header frame_id as it came: its length, then its text."""
+    child_at: int
+    child_frame_id: bytes
+    values_at: int
+    names: tuple
+    """(frame_id, child_frame_id) as text."""
+
+
+class OdometryReader:
+    """Reads Odometry bytes, remembering where the last message's frame names put its pose."""
+
+    def __init__(self):
+        self._layout: Optional[_OdometryLayout] = None
+
+    def read(self, data: bytes) -> OdometryMessage:
+        """Return the stamp, frames, pose and twist of a serialized Odometry."""
+        layout = self._layout
+        if layout is None or not self._repeats(data, layout):
+            layout = self._layout = self._find_layout(data)
+        values = POSE_AND_TWIST.unpack_from(data, layout.values_at)
+        sec, nanosec = STAMP.unpack_from(data, STAMP_OFFSET)
+        return OdometryMessage(sec, nanosec, *layout.names, values[:3], values[3:7],
+                               values[7:10], values[10:])
+
+    @staticmethod
+    def _repeats(data: bytes, layout: _OdometryLayout) -> bool:
+        """Tell whether `data` names the same frames, so its parts sit where the last ones did."""
+        child_at = layout.child_at
+        return (len(data) == layout.size
+                and data[FRAME_ID:FRAME_ID + len(layout.frame_id)] == layout.frame_id
+                and data[child_at:child_at + len(layout.child_frame_id)] == layout.child_frame_id)
+
+    @staticmethod
+    def _find_layout(data: bytes) -> _OdometryLayout:
+        if len(data) < FRAME_ID:
+            raise MalformedMessageError(f'{len(data)} bytes cannot hold an Odometry')
+        reader = _Reader(data, FRAME_ID)
+        frame_id = reader.string()
+        frame_end = reader.position
+        child_at = reader.aligned(4)
+        child_frame_id = reader.string()
+        child_end = reader.position
+        values_at = reader.aligned(8)
+        end = values_at + POSE_AND_TWIST.size + COVARIANCE_BYTES
+        if end > len(data):
+            raise MalformedMessageError(f'message ends at byte {len(data)}, {end} needed')
+        return _OdometryLayout(len(data), data[FRAME_ID:frame_end], child_at,
+                               data[child_at:child_end], values_at, (frame_id, child_frame_id))

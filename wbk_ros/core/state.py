@@ -4,7 +4,8 @@
 
 from dataclasses import dataclass
 import math
-from typing import Optional, Sequence
+import operator
+from typing import Callable, Optional, Sequence
 
 import numpy as np
 import pinocchio as pin
@@ -41,6 +42,8 @@ class JointUpdate:
 
 Index = 'slice | np.ndarray'
 """Positions in an array: a slice where they run contiguously (cheaper to index), else indices."""
+Picker = Callable[[Sequence[float]], Sequence[float]]
+"""Takes a message's values at some positions, in order: `operator.itemgetter` of an Index."""
 
 
 @dataclass(frozen=True)
@@ -48,12 +51,13 @@ class _NameLayout:
     """Precomputed index maps from one message name list into q, v and the known-flags."""
 
     size: int
-    msg_scalar: Index
+    msg_scalar: Picker
     q_scalar: Index
-    msg_unbounded: Optional[np.ndarray]
+    msg_unbounded: Optional[Picker]
     """None when the message names no continuous joint."""
     q_cos: Optional[np.ndarray]
-    msg_all: Index
+    q_sin: Optional[np.ndarray]
+    msg_all: Picker
     v_all: Index
     slots: Index
     drives_joints: bool
@@ -119,24 +123,21 @@ class RobotState:
         """
         if not self.model.floating_base:
             raise ConfigError(f'model "{self.model.name}" has a fixed base; it takes no odometry')
-        pose = (*position, *orientation)
-        twist = (*linear, *angular)
-        if len(pose) != 7 or len(twist) != 6:
+        values = (*position, *orientation, *linear, *angular)
+        if (len(position), len(orientation), len(values)) != (3, 4, 13):
             raise LengthMismatchError('base pose needs 3 + 4 values and twist 3 + 3')
-        values = pose + twist
         if not all(map(math.isfinite, values)):
             raise NonFiniteError('base pose or twist contains NaN or Inf')
         if max(map(abs, values)) > MAX_MAGNITUDE:
             raise OutOfRangeError(f'base pose or twist has a value beyond {MAX_MAGNITUDE:g}')
-        quaternion = _unit_quaternion(pose[3:])
+        x, y, z, w = _unit_quaternion(*values[3:7])
         if self._base_is_root:
-            self.q[0:3] = pose[:3]
-            self.q[3:7] = quaternion
-            self.v[0:6] = twist
+            self.q[0:7] = (*values[:3], x, y, z, w)
+            self.v[0:6] = values[7:]
         else:
-            world_M_base = pin.XYZQUATToSE3(np.array([*pose[:3], *quaternion]))
+            world_M_base = pin.XYZQUATToSE3(np.array([*values[:3], x, y, z, w]))
             self.q[0:7] = pin.SE3ToXYZQUAT(world_M_base * self._base_M_root)
-            self.v[0:6] = self._base_twist_to_root @ np.array(twist)
+            self.v[0:6] = self._base_twist_to_root @ np.array(values[7:])
         self.base_known = True
 
     def set_joints(self, names: Sequence[str], positions: Sequence[float] = (),
@@ -152,16 +153,16 @@ class RobotState:
         vel = _values(velocities, layout.size, 'velocity')
         q = self.q
         if pos is not None:
-            q[layout.q_scalar] = pos[layout.msg_scalar]
-            if layout.q_cos is not None:
-                angles = pos[layout.msg_unbounded]
-                q[layout.q_cos] = np.cos(angles)
-                q[layout.q_cos + 1] = np.sin(angles)
+            q[layout.q_scalar] = layout.msg_scalar(pos)
+            if layout.msg_unbounded is not None:
+                angles = layout.msg_unbounded(pos)
+                q[layout.q_cos] = tuple(map(math.cos, angles))
+                q[layout.q_sin] = tuple(map(math.sin, angles))
             if not self._joints_complete:
                 self._position_known[layout.slots] = True
                 self._joints_complete = bool(np.logical_and.reduce(self._position_known))
         if vel is not None:
-            self.v[layout.v_all] = vel[layout.msg_all]
+            self.v[layout.v_all] = layout.msg_all(vel)
             if not self._velocities_complete:
                 self._velocity_known[layout.slots] = True
                 self._velocities_complete = bool(np.logical_and.reduce(self._velocity_known))
@@ -203,11 +204,12 @@ class RobotState:
             v_all.append(slot.idx_v)
             slot_ids.append(self._slot_index[name])
 
+        cos_at = np.array(q_cos, dtype=np.intp)
         return _NameLayout(
-            len(names), _index(msg_scalar), _index(q_scalar),
-            np.array(msg_unbounded, dtype=np.intp) if msg_unbounded else None,
-            np.array(q_cos, dtype=np.intp) if q_cos else None,
-            _index(msg_all), _index(v_all), _index(slot_ids), bool(slot_ids),
+            len(names), _picker(msg_scalar), _index(q_scalar),
+            _picker(msg_unbounded) if msg_unbounded else None,
+            cos_at if q_cos else None, cos_at + 1 if q_cos else None,
+            _picker(msg_all), _index(v_all), _index(slot_ids), bool(slot_ids),
             JointUpdate(tuple(unknown), tuple(mimic)))
 
 
@@ -218,25 +220,43 @@ def _index(positions: list) -> Index:
     return np.array(positions, dtype=np.intp)
 
 
-def _values(values: Sequence[float], size: int, what: str) -> Optional[np.ndarray]:
-    """Message array as floats, None if absent; refuses wrong lengths, NaN/Inf and huge values."""
+def _picker(positions: list) -> Picker:
+    """Return the function taking a sequence's items at `positions`, as a sequence."""
+    index = _index(positions) if positions else slice(0, 0)
+    if isinstance(index, slice):
+        return operator.itemgetter(index)
+    return operator.itemgetter(*positions)
+
+
+def _values(values: Sequence[float], size: int, what: str) -> Optional[tuple]:
+    """
+    Message array as a tuple of floats, None if absent; refuses bad lengths, NaN/Inf, huge values.
+
+    A sum of magnitudes within the bound holds every magnitude within it (and is NaN for a NaN),
+    so the values are looked at one by one only when it is not.
+    """
     if len(values) == 0:
         return None
-    array = np.asarray(values, dtype=float)
-    if array.shape != (size,):
+    if not isinstance(values, tuple):
+        array = np.asarray(values, dtype=float)
+        if array.ndim != 1:
+            raise LengthMismatchError(f'joint {what} values must be a flat sequence')
+        values = tuple(array.tolist())
+    if len(values) != size:
         raise LengthMismatchError(f'{len(values)} {what} values for {size} joint names')
-    if b'\x00' in (np.abs(array) <= MAX_MAGNITUDE).tobytes():
-        if b'\x00' in np.isfinite(array).tobytes():
+    if not sum(map(abs, values)) <= MAX_MAGNITUDE:
+        if not all(map(math.isfinite, values)):
             raise NonFiniteError(f'joint {what} contains NaN or Inf')
-        raise OutOfRangeError(f'joint {what} has a value beyond {MAX_MAGNITUDE:g}')
-    return array
+        if max(map(abs, values)) > MAX_MAGNITUDE:
+            raise OutOfRangeError(f'joint {what} has a value beyond {MAX_MAGNITUDE:g}')
+    return values
 
 
-def _unit_quaternion(quaternion: tuple) -> tuple:
+def _unit_quaternion(x: float, y: float, z: float, w: float) -> tuple:
     """Normalize a quaternion that is within tolerance of unit norm; refuse others."""
-    norm = math.hypot(*quaternion)
+    norm = math.hypot(x, y, z, w)
     if norm < ZERO_NORM:
         raise ZeroQuaternionError('orientation quaternion has zero norm')
     if abs(norm - 1.0) >= QUATERNION_NORM_TOLERANCE:
         raise NonUnitQuaternionError(f'orientation quaternion has norm {norm:.6g}, not 1')
-    return tuple(value / norm for value in quaternion)
+    return x / norm, y / norm, z / norm, w / norm
