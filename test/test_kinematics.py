@@ -15,6 +15,7 @@ from wbk_ros.core import (
     VelocityUnknownError,
     WholeBodyKinematics,
 )
+from wbk_ros.core.kinematics import pinocchio_view
 
 
 EPS = 1e-6
@@ -203,19 +204,36 @@ def test_no_velocity_means_no_residual_and_says_so(talos):
     assert k.contact_jacobian().shape == (3, talos.nv)
 
 
+def mass_weighted_com(model, q):
+    """Center of mass as the mass-weighted sum of the bodies' centers."""
+    data = model.pin_model.createData()
+    pin.forwardKinematics(model.pin_model, data, q)
+    masses = [inertia.mass for inertia in model.pin_model.inertias]
+    return sum(m * (data.oMi[i].act(model.pin_model.inertias[i].lever))
+               for i, m in enumerate(masses)) / sum(masses)
+
+
 def test_com_matches_a_mass_weighted_sum(talos):
     q, v = random_state(talos, np.random.default_rng(5))
     k = WholeBodyKinematics(talos).update(q, v)
-    data = talos.pin_model.createData()
-    pin.forwardKinematics(talos.pin_model, data, q, v)
-    masses = [inertia.mass for inertia in talos.pin_model.inertias]
-    position = sum(m * (data.oMi[i].act(talos.pin_model.inertias[i].lever))
-                   for i, m in enumerate(masses)) / sum(masses)
-    assert k.com() == pytest.approx(position, abs=1e-12)
+    assert k.com() == pytest.approx(mass_weighted_com(talos, q), abs=1e-12)
     wbk = WholeBodyKinematics(talos)
     plus = wbk.update(pin.integrate(talos.pin_model, q, EPS * v)).com().copy()
     minus = wbk.update(pin.integrate(talos.pin_model, q, -EPS * v)).com()
     assert k.com_velocity() == pytest.approx((plus - minus) / (2 * EPS), abs=1e-6)
+
+
+def test_com_follows_every_update_of_one_kinematics(talos):
+    rng = np.random.default_rng(9)
+    wbk = WholeBodyKinematics(talos)
+    assert pinocchio_view(wbk.data.com) is not None, 'the CoM is read from Pinocchio in place'
+    for _ in range(3):
+        q, v = random_state(talos, rng)
+        assert wbk.update(q, v).com() == pytest.approx(mass_weighted_com(talos, q), abs=1e-12)
+
+
+def test_a_vector_the_bindings_copy_is_not_aliased():
+    assert pinocchio_view([np.zeros(3)]) is None
 
 
 def test_poses_are_read_for_each_update_into_either_buffer(talos):

@@ -46,6 +46,8 @@ class WholeBodyKinematics:
         """The velocity of the last update that had one."""
         self._com = np.zeros((2, 3))
         """Center of mass position and velocity, when last computed."""
+        self._pinocchio_com = pinocchio_view(self.data.com)
+        """`data.com[0]` aliased once (None where the bindings copy): indexing it costs more."""
         self._velocities = np.zeros((contacts, 6))
         self._velocities_flat = self._velocities.reshape(-1)
         self._constraint_rows = np.array(
@@ -97,7 +99,8 @@ class WholeBodyKinematics:
         """Return the view `view` (com or com_velocity) of this generation, computed once."""
         if self._com_generation != generation:
             jacobian = pin.jacobianCenterOfMass(self.model.pin_model, self.data, False)
-            self._com[0] = self.data.com[0]
+            com = self._pinocchio_com
+            self._com[0] = self.data.com[0] if com is None else com
             np.dot(jacobian, self._v, self._com[1])
             self._com_generation = generation
         return self._views[view]
@@ -185,6 +188,19 @@ def _frame_id(model: RobotModel, name: str, role: str) -> int:
         return model.frame_id(name)
     except FrameError:
         raise FrameError(f'{role} "{name}" not found in robot model "{model.name}"') from None
+
+
+def pinocchio_view(vectors) -> Optional[np.ndarray]:
+    """
+    Return a read-only view aliasing `vectors[0]` in Pinocchio's memory, or None if it is a copy.
+
+    Valid while the Data lives; its vectors are sized once, at createData.
+    """
+    first, again = vectors[0], vectors[0]
+    if first.flags.owndata or (first.__array_interface__['data'][0]
+                               != again.__array_interface__['data'][0]):
+        return None
+    return _read_only(first)
 
 
 def _read_only(array: np.ndarray) -> np.ndarray:
