@@ -1,6 +1,7 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """State assembly: by name, partial merges, continuous and mimic joints, odometry, rejections."""
+import array
 import math
 
 from conftest import fixture_urdf
@@ -30,6 +31,15 @@ def test_joints_by_name_in_any_order_and_continuous_as_cos_sin(model):
     assert state.q[7:].tolist() == pytest.approx([-0.4, 0.25, math.cos(0.7), math.sin(0.7)])
     assert state.v[6:].tolist() == [1.0, 2.0, 3.0]
     assert state.joints_complete
+
+
+@pytest.mark.parametrize('container', [list, tuple, lambda x: array.array('d', x), np.array])
+def test_joint_values_are_taken_from_any_flat_sequence(model, container):
+    state = RobotState(model)
+    state.set_joints(('j_pri', 'j_cont', 'j_rev'), container([0.25, 0.7, -0.4]),
+                     container([2.0, 3.0, 1.0]))
+    assert state.q[7:].tolist() == pytest.approx([-0.4, 0.25, math.cos(0.7), math.sin(0.7)])
+    assert state.v[6:].tolist() == [1.0, 2.0, 3.0]
 
 
 def test_values_each_within_the_bound_are_taken_whatever_their_sum(model):
@@ -102,6 +112,7 @@ def test_base_frame_pose_converts_to_the_root(model):
     (lambda s: s.set_base([0, 0, 0], [0, 0, 0, 1], [0, 0, 0], [0, -math.inf, 0]), NonFiniteError),
     (lambda s: s.set_joints(['j_rev'], [0.0], [1.5e308]), OutOfRangeError),
     (lambda s: s.set_joints(['j_rev'], [-2e12]), OutOfRangeError),
+    (lambda s: s.set_joints(['j_rev'], np.zeros((1, 1))), LengthMismatchError),
     (lambda s: s.set_joints(('j_rev', 'j_pri'), (0.0, math.nan)), NonFiniteError),
     (lambda s: s.set_joints(('j_rev', 'j_pri'), (1e308, 1e308)), OutOfRangeError),
     (lambda s: s.set_base([0, 0, 1e13], [0, 0, 0, 1], [0, 0, 0], [0, 0, 0]), OutOfRangeError),

@@ -228,20 +228,19 @@ def _picker(positions: list) -> Picker:
     return operator.itemgetter(*positions)
 
 
-def _values(values: Sequence[float], size: int, what: str) -> Optional[tuple]:
+def _values(values: Sequence[float], size: int, what: str) -> Optional[Sequence[float]]:
     """
-    Message array as a tuple of floats, None if absent; refuses bad lengths, NaN/Inf, huge values.
+    Message array as a flat sequence, None if absent; refuses bad lengths, NaN/Inf, huge values.
 
     A sum of magnitudes within the bound holds every magnitude within it (and is NaN for a NaN),
     so the values are looked at one by one only when it is not.
     """
     if len(values) == 0:
         return None
-    if not isinstance(values, tuple):
-        array = np.asarray(values, dtype=float)
-        if array.ndim != 1:
+    if isinstance(values, np.ndarray):
+        if values.ndim != 1:
             raise LengthMismatchError(f'joint {what} values must be a flat sequence')
-        values = tuple(array.tolist())
+        values = values.tolist()
     if len(values) != size:
         raise LengthMismatchError(f'{len(values)} {what} values for {size} joint names')
     if not sum(map(abs, values)) <= MAX_MAGNITUDE:
