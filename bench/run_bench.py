@@ -151,9 +151,20 @@ def random_tree(links: int, rng) -> str:
     return '\n'.join(body + ['</robot>'])
 
 
+SCALING_LINKS = (10, 30, 100, 300, 600)
+DATA_BYTES_PER_LINK_CUBED = 64
+"""Pinocchio's Data holds about eight nv x nv float64 blocks per joint: 13.7 GB at 600 links."""
+
+
 def scaling(rng) -> dict:
+    """Core us per link for random trees; a tree whose Data would not fit in memory is skipped."""
     result = {}
-    for links in (10, 30, 100, 300, 600):
+    for links in SCALING_LINKS:
+        needed, available = DATA_BYTES_PER_LINK_CUBED * links ** 3, available_bytes()
+        if needed > available:
+            print(f"scaling: {links} links skipped: Pinocchio's Data would take about "
+                  f'{needed / 1e9:.0f} GB, {available / 1e9:.1f} GB are available')
+            continue
         model = RobotModel.from_xml(random_tree(links, rng))
         q, v, names, positions, velocities = inputs(model)
         leaves = [model.link_names[-1], model.link_names[-2]]
@@ -162,7 +173,27 @@ def scaling(rng) -> dict:
     return result
 
 
-def end_to_end_stage(seconds: float = 10.0) -> dict:
+def available_bytes() -> int:
+    """Memory the kernel can hand out without swapping [bytes] (MemAvailable)."""
+    with open('/proc/meminfo') as meminfo:
+        for line in meminfo:
+            if line.startswith('MemAvailable:'):
+                return int(line.split()[1]) * 1024
+    return 0
+
+
+def peak_rss_gb() -> float:
+    """Highest resident memory of this process so far [GB]."""
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024 / 1e9
+
+
+END_TO_END_SECONDS = 10.0
+DEFAULT_ROUNDS = 2
+"""Rounds of relay and node under the default executor, interleaved, so that a noisy spell of
+the machine does not fall on one of them alone."""
+
+
+def end_to_end_stage(seconds: float = END_TO_END_SECONDS) -> dict:
     """Stage 5 on Talos, 2 contacts: node and relay under both executors, the raw relay once."""
     from wbk_ros.executors import DEFAULT_EXECUTOR
     path, _, contacts = ROBOTS['talos']
@@ -170,17 +201,34 @@ def end_to_end_stage(seconds: float = 10.0) -> dict:
     q, v, names, positions, velocities = inputs(model)
     driver_inputs = (list(names), positions.tolist(), velocities.tolist(),
                      odometry(q[:7], v[:6], 'base_link'))
-    result = {}
-    runs = [(kind, DEFAULT_EXECUTOR) for kind in ('relay', 'node', 'raw relay')]
+    runs = [(kind, DEFAULT_EXECUTOR) for kind in ('relay', 'node')] * DEFAULT_ROUNDS
+    runs.append(('raw relay', DEFAULT_EXECUTOR))
     runs += [(kind, 'single') for kind in ('relay', 'node') if DEFAULT_EXECUTOR != 'single']
+    rounds: dict = {}
     for kind, executor in runs:
-        result[f'{kind} {executor}'] = end_to_end.run(
+        rounds.setdefault(f'{kind} {executor}', []).append(end_to_end.run(
             kind, executor, driver_inputs, robot_urdf(path), contacts[:2],
-            len(model.link_names), seconds)
-    return result
+            len(model.link_names), seconds))
+    return {name: over_rounds(runs) for name, runs in rounds.items()}
+
+
+def over_rounds(rounds: list) -> dict:
+    """
+    Return one row from rounds of the same run.
+
+    Latencies and CPU are the lowest, as other load only adds to them; the rate is the lowest
+    and the messages sent and lost are the totals, so no loss is hidden.
+    """
+    row = {key: min(r[key] for r in rounds) for key in ('p50_us', 'p99_us', 'cpu_percent',
+                                                        'rate_hz')}
+    row.update({key: sum(r[key] for r in rounds) for key in ('sent', 'lost')})
+    return {**row, 'rounds': rounds}
 
 
 def print_end_to_end(result: dict) -> None:
+    counts = ', '.join(f'{name} x{len(row["rounds"])}' for name, row in result.items())
+    print(f'end to end, rounds of {END_TO_END_SECONDS:g} s ({counts}): lowest p50, p99, CPU and '
+          'rate; lost summed')
     print(f'{"end to end, 1 kHz":<18}{"p50 us":>9}{"p99 us":>9}{"rate Hz":>9}{"lost":>6}'
           f'{"CPU %":>7}{"p50/relay":>11}{"CPU/relay":>11}')
     for name, row in result.items():
@@ -221,14 +269,17 @@ def main() -> int:
             rows.append((f'{robot} {count}c', floor, core, node, seed))
     report['end_to_end'] = end_to_end_stage()
     report['scaling_us_per_link'] = scaling(rng)
+    report['scaling_peak_rss_gb'] = peak_rss_gb()
     print(f'{"case":<12}{"floor us":>10}{"core us":>10}{"core/fl":>9}{"node us":>10}'
           f'{"node/fl":>9}{"seed us":>10}{"seed/core":>11}')
     for name, floor, core, node, seed in rows:
         print(f'{name:<12}{floor:>10.1f}{core:>10.1f}{core / floor:>9.2f}{node:>10.1f}'
               f'{node / floor:>9.2f}{seed:>10.0f}{seed / core:>11.0f}')
     per_link = report['scaling_us_per_link']
+    ratio = f'{per_link[600] / per_link[100]:.2f}' if 600 in per_link else 'not measured'
     print('scaling, core us per link: ' + '  '.join(f'{k}: {v:.2f}' for k, v in per_link.items())
-          + f'   600/100 = {per_link[600] / per_link[100]:.2f}')
+          + f'   600/100 = {ratio}   peak RSS {report["scaling_peak_rss_gb"]:.1f} GB '
+          "(Pinocchio's Data grows as links^3)")
     print_end_to_end(report['end_to_end'])
     print(f'node RSS growth over 100k updates (talos, 2 contacts): '
           f'{report["talos 2 contacts"]["rss_growth_mb_100k"]:.2f} MB')
