@@ -47,6 +47,8 @@ def test_values_each_within_the_bound_are_taken_whatever_their_sum(model):
     state.set_joints(('j_rev', 'j_pri', 'j_cont'), (9e11, -9e11, 0.0), (9e11, 9e11, -9e11))
     assert state.q[7:9].tolist() == [9e11, -9e11]
     assert state.v[6:].tolist() == [9e11, 9e11, -9e11]
+    state.set_base([9e11, 9e11, 0], [0, 0, 0, 1], [9e11, 0, 0], [0, 0, 0])
+    assert state.q[:2].tolist() == [9e11, 9e11] and state.v[0] == 9e11
 
 
 def test_partial_updates_merge_and_report_missing_joints(model):

@@ -133,12 +133,6 @@ class _Layout(NamedTuple):
                 and UINT32.unpack_from(data, self.positions_count)[0] == self.position_count
                 and UINT32.unpack_from(data, self.velocities_count)[0] == self.velocity_count)
 
-    def positions(self, data: bytes) -> tuple:
-        return self.position_values.unpack_from(data, self.positions_at)
-
-    def velocities(self, data: bytes) -> tuple:
-        return self.velocity_values.unpack_from(data, self.velocities_at)
-
 
 def _doubles(count: int) -> struct.Struct:
     """Return the layout of `count` little-endian float64 values."""
@@ -173,8 +167,9 @@ class JointStateReader:
         sec, nanosec = STAMP.unpack_from(data, STAMP_OFFSET)
         layout = self._layout
         if layout is not None and layout.matches(data) and self._names_match(data, layout.names):
-            return JointMessage(sec, nanosec, self._names, layout.positions(data),
-                                layout.velocities(data))
+            return JointMessage(sec, nanosec, self._names,
+                                layout.position_values.unpack_from(data, layout.positions_at),
+                                layout.velocity_values.unpack_from(data, layout.velocities_at))
         reader = _Reader(data, FRAME_ID)
         reader.skip_string()
         reader.align(4)

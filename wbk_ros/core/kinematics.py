@@ -78,9 +78,9 @@ class WholeBodyKinematics:
             jacobians[k] = pin.getFrameJacobian(model, data, frame_id, frame)
         if v is not None:
             velocity = self._v
-            np.copyto(velocity, v)
+            velocity[:] = v
             for jacobian, twist in zip(jacobians, self._velocities):
-                np.dot(jacobian, velocity, twist)
+                jacobian.dot(velocity, twist)
             if not self._residual_is_view:
                 self._velocities_flat.take(self._constraint_rows, 0, self._residual, 'clip')
         self._generation += 1
@@ -101,7 +101,7 @@ class WholeBodyKinematics:
             jacobian = pin.jacobianCenterOfMass(self.model.pin_model, self.data, False)
             com = self._pinocchio_com
             self._com[0] = self.data.com[0] if com is None else com
-            np.dot(jacobian, self._v, self._com[1])
+            jacobian.dot(self._v, self._com[1])
             self._com_generation = generation
         return self._views[view]
 

@@ -126,10 +126,7 @@ class RobotState:
         values = (*position, *orientation, *linear, *angular)
         if (len(position), len(orientation), len(values)) != (3, 4, 13):
             raise LengthMismatchError('base pose needs 3 + 4 values and twist 3 + 3')
-        if not all(map(math.isfinite, values)):
-            raise NonFiniteError('base pose or twist contains NaN or Inf')
-        if max(map(abs, values)) > MAX_MAGNITUDE:
-            raise OutOfRangeError(f'base pose or twist has a value beyond {MAX_MAGNITUDE:g}')
+        _check_values(values, 'base pose or twist')
         x, y, z, w = _unit_quaternion(*values[3:7])
         if self._base_is_root:
             self.q[0:7] = (*values[:3], x, y, z, w)
@@ -229,12 +226,7 @@ def _picker(positions: list) -> Picker:
 
 
 def _values(values: Sequence[float], size: int, what: str) -> Optional[Sequence[float]]:
-    """
-    Message array as a flat sequence, None if absent; refuses bad lengths, NaN/Inf, huge values.
-
-    A sum of magnitudes within the bound holds every magnitude within it (and is NaN for a NaN),
-    so the values are looked at one by one only when it is not.
-    """
+    """Message array as a flat sequence, None if absent; refuses bad lengths and values."""
     if len(values) == 0:
         return None
     if isinstance(values, np.ndarray):
@@ -243,12 +235,22 @@ def _values(values: Sequence[float], size: int, what: str) -> Optional[Sequence[
         values = values.tolist()
     if len(values) != size:
         raise LengthMismatchError(f'{len(values)} {what} values for {size} joint names')
+    _check_values(values, f'joint {what}')
+    return values
+
+
+def _check_values(values: Sequence[float], what: str) -> None:
+    """
+    Refuse NaN, Inf and magnitudes beyond MAX_MAGNITUDE.
+
+    A sum of magnitudes within the bound holds every magnitude within it (and is NaN for a NaN),
+    so the values are looked at one by one only when it is not.
+    """
     if not sum(map(abs, values)) <= MAX_MAGNITUDE:
         if not all(map(math.isfinite, values)):
-            raise NonFiniteError(f'joint {what} contains NaN or Inf')
+            raise NonFiniteError(f'{what} contains NaN or Inf')
         if max(map(abs, values)) > MAX_MAGNITUDE:
-            raise OutOfRangeError(f'joint {what} has a value beyond {MAX_MAGNITUDE:g}')
-    return values
+            raise OutOfRangeError(f'{what} has a value beyond {MAX_MAGNITUDE:g}')
 
 
 def _unit_quaternion(x: float, y: float, z: float, w: float) -> tuple:
