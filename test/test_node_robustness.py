@@ -15,6 +15,7 @@ from geometry_msgs.msg import PoseArray
 from messages import joint_state, odometry
 import numpy as np
 import pytest
+from rclpy.qos import QoSProfile, ReliabilityPolicy
 from ros_harness import Harness
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
@@ -23,6 +24,7 @@ from wbk_ros.core import RobotModel, RobotState, WholeBodyKinematics
 from wbk_ros.stepping_gait import SteppingGait
 
 
+BEST_EFFORT = QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT)
 FUZZ_MALFORMED = 10_000
 FLOOD_RATE = 10_000
 FLOOD_SECONDS = 5
@@ -236,3 +238,25 @@ def test_descriptions_replaced_by_a_larger_model_and_bad_ones_refused_quickly():
             assert h.node.model.name == 'chain'
     finally:
         h.close()
+
+
+def test_a_best_effort_publisher_is_reported_until_the_qos_override_takes_it():
+    refusing = Harness({'urdf_path': str(DEMO_URDF)})
+    try:
+        publisher = refusing.tester.create_publisher(JointState, 'joint_states', BEST_EFFORT)
+        assert refusing.spin_until(
+            lambda: refusing.node.health.events['incompatible_qos'] > 0, timeout=10)
+        assert int(refusing.diagnostics()['inputs'][2]['event: incompatible_qos']) >= 1
+        assert publisher.get_subscription_count() == 0
+    finally:
+        refusing.close()
+    taking = Harness({'urdf_path': str(DEMO_URDF),
+                      'qos_overrides./joint_states.subscription.reliability': 'best_effort'})
+    try:
+        publisher = taking.tester.create_publisher(JointState, 'joint_states', BEST_EFFORT)
+        assert taking.spin_until(lambda: publisher.get_subscription_count() > 0, timeout=10)
+        publisher.publish(joint_state(['head_yaw'], [0.3], [], 1.0))
+        assert taking.spin_until(lambda: taking.node.health.joint_states.total == 1)
+        assert taking.node.health.events['incompatible_qos'] == 0
+    finally:
+        taking.close()

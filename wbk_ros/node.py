@@ -11,13 +11,16 @@ from geometry_msgs.msg import PointStamped, PoseArray, Vector3Stamped
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
+from rclpy.event_handler import QoSRequestedIncompatibleQoSInfo, SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.qos import (
     DurabilityPolicy,
     HistoryPolicy,
+    QoSPolicyKind,
     QoSProfile,
     ReliabilityPolicy,
 )
+from rclpy.qos_overriding_options import QoSOverridingOptions
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, String
 
@@ -31,8 +34,12 @@ from wbk_ros.serialized_inputs import JointStateReader, MalformedMessageError, O
 INPUT_DEPTH = 50
 """Inputs queued while a callback runs: 50 ms at 1 kHz; a flood waits behind 50 at most."""
 INPUT_QOS = QoSProfile(depth=INPUT_DEPTH, history=HistoryPolicy.KEEP_LAST,
-                       reliability=ReliabilityPolicy.BEST_EFFORT)
-"""Best effort receives from reliable and best-effort publishers alike."""
+                       reliability=ReliabilityPolicy.RELIABLE)
+"""Reliable, as ROS publishers are by default: best effort silently lost 10-90 joint states at a
+time in 15 of 26 windows of 10 s at 1 kHz, while this machine stalled the node's process."""
+INPUT_QOS_OVERRIDES = QoSOverridingOptions.with_default_policies()
+"""Declares qos_overrides.<topic>.subscription.{depth,history,reliability} for the inputs: a
+robot whose joint states or odometry come best effort sets reliability to best_effort."""
 LATCHED_QOS = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
                          reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -73,9 +80,8 @@ class WbkNode(Node):
         self._create_publishers()
         self.joint_reader = JointStateReader()
         self.odometry_reader = OdometryReader()
-        self.create_subscription(Odometry, 'odom', self._on_odometry, INPUT_QOS, raw=True)
-        self.create_subscription(JointState, 'joint_states', self._on_joint_state, INPUT_QOS,
-                                 raw=True)
+        self._subscribe_input(Odometry, 'odom', self._on_odometry)
+        self._subscribe_input(JointState, 'joint_states', self._on_joint_state)
         self._load_model_at_start_up()
         self.add_on_set_parameters_callback(self._check_parameters)
         self.add_post_set_parameters_callback(self._apply_parameters)
@@ -84,6 +90,23 @@ class WbkNode(Node):
                           clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.rate_timer = None
         self._set_rate_timer()
+
+    def _subscribe_input(self, msg_type, topic: str, callback: Callable) -> None:
+        """Subscribe to raw CDR bytes, QoS overridable, reporting publishers it cannot take."""
+        events = SubscriptionEventCallbacks(
+            incompatible_qos=lambda info: self._on_incompatible_qos(topic, info))
+        self.create_subscription(msg_type, topic, callback, INPUT_QOS, raw=True,
+                                 qos_overriding_options=INPUT_QOS_OVERRIDES,
+                                 event_callbacks=events)
+
+    def _on_incompatible_qos(self, topic: str, info: QoSRequestedIncompatibleQoSInfo) -> None:
+        self.health.events['incompatible_qos'] += 1
+        resolved = self.resolve_topic_name(topic)
+        self.get_logger().error(
+            f'a publisher on {resolved} offers QoS this subscription cannot take '
+            f'({QoSPolicyKind(info.last_policy_kind).name}): nothing arrives from it; for a '
+            f'best-effort publisher set qos_overrides.{resolved}.subscription.reliability '
+            'to best_effort')
 
     def _create_publishers(self) -> None:
         self.pub_poses = self.create_publisher(PoseArray, '~/link_poses', OUTPUT_QOS)
