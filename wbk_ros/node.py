@@ -36,7 +36,7 @@ INPUT_DEPTH = 50
 INPUT_QOS = QoSProfile(depth=INPUT_DEPTH, history=HistoryPolicy.KEEP_LAST,
                        reliability=ReliabilityPolicy.RELIABLE)
 """Reliable, as ROS publishers are by default: best effort silently lost 10-90 joint states at a
-time in 15 of 26 windows of 10 s at 1 kHz, while this machine stalled the node's process."""
+time in 15 of 26 runs of 11.5 s at 1 kHz, while this machine stalled the node's process."""
 INPUT_QOS_OVERRIDES = QoSOverridingOptions.with_default_policies()
 """Declares qos_overrides.<topic>.subscription.{depth,history,reliability} for the inputs: a
 robot whose joint states or odometry come best effort sets reliability to best_effort."""
