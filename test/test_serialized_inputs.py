@@ -3,6 +3,7 @@
 """Inputs read from CDR bytes against rclpy's own deserialization of the same bytes."""
 
 from hypothesis import given, settings, strategies as st
+from messages import odometry
 from nav_msgs.msg import Odometry
 import numpy as np
 import pytest
@@ -84,13 +85,7 @@ def test_a_name_list_with_other_padding_bytes_is_the_same_list():
 
 
 def odometry_message(frame: str, child: str, numbers: list, sec: int) -> Odometry:
-    msg = Odometry()
-    msg.header.frame_id, msg.child_frame_id, msg.header.stamp.sec = frame, child, sec
-    pose, twist = msg.pose.pose, msg.twist.twist
-    (pose.position.x, pose.position.y, pose.position.z, pose.orientation.x, pose.orientation.y,
-     pose.orientation.z, pose.orientation.w) = numbers[:7]
-    twist.linear.x, twist.linear.y, twist.linear.z = numbers[7:10]
-    twist.angular.x, twist.angular.y, twist.angular.z = numbers[10:]
+    msg = odometry(numbers[:7], numbers[7:], child, at=sec, frame=frame)
     msg.pose.covariance = np.full(36, 7.0)
     return msg
 

@@ -16,9 +16,8 @@ from typing import NamedTuple, Optional
 
 import numpy as np
 
-from wbk_ros.serialized_message import STAMP, STAMP_OFFSET
+from wbk_ros.serialized_message import STAMP, STAMP_OFFSET, UINT32
 
-UINT32 = struct.Struct('<I')
 FRAME_ID = STAMP_OFFSET + STAMP.size
 """Where a stamped message's header frame_id (its length first) starts."""
 COVARIANCE_BYTES = 36 * 8
@@ -236,33 +235,9 @@ class _OdometryLayout(NamedTuple):
     names: tuple
     """(frame_id, child_frame_id) as text."""
 
-
-class OdometryReader:
-    """Reads Odometry bytes, remembering where the last message's frame names put its pose."""
-
-    def __init__(self):
-        self._layout: Optional[_OdometryLayout] = None
-
-    def read(self, data: bytes) -> OdometryMessage:
-        """Return the stamp, frames, pose and twist of a serialized Odometry."""
-        layout = self._layout
-        if layout is None or not self._repeats(data, layout):
-            layout = self._layout = self._find_layout(data)
-        values = POSE_AND_TWIST.unpack_from(data, layout.values_at)
-        sec, nanosec = STAMP.unpack_from(data, STAMP_OFFSET)
-        return OdometryMessage(sec, nanosec, *layout.names, values[:3], values[3:7],
-                               values[7:10], values[10:])
-
-    @staticmethod
-    def _repeats(data: bytes, layout: _OdometryLayout) -> bool:
-        """Tell whether `data` names the same frames, so its parts sit where the last ones did."""
-        child_at = layout.child_at
-        return (len(data) == layout.size
-                and data[FRAME_ID:FRAME_ID + len(layout.frame_id)] == layout.frame_id
-                and data[child_at:child_at + len(layout.child_frame_id)] == layout.child_frame_id)
-
-    @staticmethod
-    def _find_layout(data: bytes) -> _OdometryLayout:
+    @classmethod
+    def of(cls, data: bytes) -> '_OdometryLayout':
+        """Find the layout of `data`, refusing bytes that end before its last field."""
         if len(data) < FRAME_ID:
             raise MalformedMessageError(f'{len(data)} bytes cannot hold an Odometry')
         reader = _Reader(data, FRAME_ID)
@@ -275,5 +250,29 @@ class OdometryReader:
         end = values_at + POSE_AND_TWIST.size + COVARIANCE_BYTES
         if end > len(data):
             raise MalformedMessageError(f'message ends at byte {len(data)}, {end} needed')
-        return _OdometryLayout(len(data), data[FRAME_ID:frame_end], child_at,
-                               data[child_at:child_end], values_at, (frame_id, child_frame_id))
+        return cls(len(data), data[FRAME_ID:frame_end], child_at, data[child_at:child_end],
+                   values_at, (frame_id, child_frame_id))
+
+    def matches(self, data: bytes) -> bool:
+        """Tell whether `data` names the same frames, so its parts sit where these are."""
+        child_at = self.child_at
+        return (len(data) == self.size
+                and data[FRAME_ID:FRAME_ID + len(self.frame_id)] == self.frame_id
+                and data[child_at:child_at + len(self.child_frame_id)] == self.child_frame_id)
+
+
+class OdometryReader:
+    """Reads Odometry bytes, remembering where the last message's frame names put its pose."""
+
+    def __init__(self):
+        self._layout: Optional[_OdometryLayout] = None
+
+    def read(self, data: bytes) -> OdometryMessage:
+        """Return the stamp, frames, pose and twist of a serialized Odometry."""
+        layout = self._layout
+        if layout is None or not layout.matches(data):
+            layout = self._layout = _OdometryLayout.of(data)
+        values = POSE_AND_TWIST.unpack_from(data, layout.values_at)
+        sec, nanosec = STAMP.unpack_from(data, STAMP_OFFSET)
+        return OdometryMessage(sec, nanosec, *layout.names, values[:3], values[3:7],
+                               values[7:10], values[10:])

@@ -35,10 +35,10 @@ class WholeBodyKinematics:
         self.contact_frames = tuple(contact_frames)
         self.contact_model = parse_contact_model(contact_model)
         self.reference_frame = parse_reference_frame(reference_frame)
-        self._link_ids = [_frame_id(model, name, 'link') for name in self.link_names]
+        link_ids = [_frame_id(model, name, 'link') for name in self.link_names]
         self._contact_ids = [_frame_id(model, name, 'contact frame')
                              for name in self.contact_frames]
-        self._pose_reader = FramePoseReader(self.data, self._link_ids)
+        self._pose_reader = FramePoseReader(self.data, link_ids)
         self._jacobians: list = [None] * len(self._contact_ids)
         """The 6 x nv Jacobian of each contact frame at the last update."""
         rows, contacts = self.contact_model.rows, len(self._contact_ids)
