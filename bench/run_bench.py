@@ -25,8 +25,8 @@ os.environ.setdefault('ROS_DOMAIN_ID', str(os.getpid() % 90 + 5))
 
 from conftest import robot_urdf  # noqa: E402, I100 (after the sys.path set-up)
 import end_to_end  # noqa: E402
+from kinematics_reference import random_state  # noqa: E402
 from messages import joint_state, odometry  # noqa: E402
-from test_kinematics import random_state  # noqa: E402
 from test_lesson_recursion import Tree  # noqa: E402
 from wbk_ros.core import RobotModel, RobotState, WholeBodyKinematics  # noqa: E402
 

@@ -4,6 +4,7 @@
 import math
 
 from conftest import fixture_urdf
+from kinematics_reference import EPS, expected_twists, random_state
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -18,9 +19,6 @@ from wbk_ros.core import (
 from wbk_ros.core.kinematics import pinocchio_view
 
 
-EPS = 1e-6
-
-
 def rot_z(angle):
     c, s = math.cos(angle), math.sin(angle)
     return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
@@ -29,47 +27,6 @@ def rot_z(angle):
 def rot_y(angle):
     c, s = math.cos(angle), math.sin(angle)
     return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
-
-
-def random_state(model, rng):
-    """Draw a random configuration (base within 1 m) and velocity."""
-    pin_model = model.pin_model
-    lower, upper = pin_model.lowerPositionLimit, pin_model.upperPositionLimit
-    lower = np.where(np.abs(lower) < 1e3, lower, -1.0)
-    upper = np.where(np.abs(upper) < 1e3, upper, 1.0)
-    pin.seed(int(rng.integers(1 << 31)))
-    q = pin.randomConfiguration(pin_model, lower, upper)
-    return q, rng.standard_normal(model.nv)
-
-
-def placement(model, q, frame):
-    data = model.pin_model.createData()
-    pin.framesForwardKinematics(model.pin_model, data, q)
-    return pin.SE3(data.oMf[model.frame_id(frame)])
-
-
-def fd_twist(model, q, direction, frame):
-    """
-    Central finite difference of the frame's motion along a tangent direction of q.
-
-    Returns the LOCAL twist and the world rotation and position for re-expressing it.
-    """
-    plus = placement(model, pin.integrate(model.pin_model, q, EPS * direction), frame)
-    minus = placement(model, pin.integrate(model.pin_model, q, -EPS * direction), frame)
-    here = placement(model, q, frame)
-    local = (pin.log6(here.inverse() * plus).vector - pin.log6(here.inverse() * minus).vector)
-    linear_world = (plus.translation - minus.translation) / (2 * EPS)
-    return local / (2 * EPS), linear_world, here
-
-
-def expected_twists(model, q, direction, frame):
-    local, linear_world, here = fd_twist(model, q, direction, frame)
-    angular_world = here.rotation @ local[3:]
-    return {
-        'LOCAL': local,
-        'LOCAL_WORLD_ALIGNED': np.concatenate([linear_world, angular_world]),
-        'WORLD': here.action @ local,
-    }
 
 
 class TestClosedForm:

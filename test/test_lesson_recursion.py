@@ -10,10 +10,10 @@ of the base, not the identity. Mimic joints add their multiplier times their col
 import xml.etree.ElementTree as ElementTree
 
 from conftest import robot_urdf, TALOS
+from kinematics_reference import random_state
 import numpy as np
 import pinocchio as pin
 import pytest
-from test_kinematics import random_state
 from wbk_ros.core import RobotState, WholeBodyKinematics
 
 

@@ -5,6 +5,7 @@ import math
 
 from conftest import DEMO_URDF, robot_urdf, TALOS
 from geometry_msgs.msg import TwistStamped
+from kinematics_reference import random_state
 from messages import joint_state, odometry, stamp
 import numpy as np
 import pinocchio as pin
@@ -15,7 +16,6 @@ from rclpy.experimental import EventsExecutor
 from ros_harness import Harness
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
-from test_kinematics import random_state
 from wbk_ros.core import RobotModel
 from wbk_ros.stepping_gait import STEP_PERIOD, SteppingGait
 import yaml

@@ -11,6 +11,7 @@ computes from the CDR alignment rules, where the node's bytes must be zero.
 from conftest import robot_urdf, TALOS
 from geometry_msgs.msg import PointStamped, PoseArray, TwistStamped, Vector3Stamped
 from hypothesis import given, settings, strategies as st
+from kinematics_reference import random_state
 from messages import joint_state, odometry
 import numpy as np
 import pytest
@@ -18,7 +19,6 @@ import rclpy
 from rclpy.parameter import Parameter
 from rclpy.serialization import deserialize_message, serialize_message
 from std_msgs.msg import Float64MultiArray
-from test_kinematics import random_state
 from wbk_ros import conversions
 from wbk_ros.core import WholeBodyKinematics
 from wbk_ros.node import WbkNode

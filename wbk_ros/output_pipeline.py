@@ -62,10 +62,10 @@ class OutputPipeline:
             model.root_from_frame(config.base_frame or model.root_link)
         except FrameError as error:
             raise FrameError(f'parameter "base_frame": {error}') from None
-        for parameter in ('links', 'contact_frames'):
+        for parameter, role in (('links', 'link'), ('contact_frames', 'contact frame')):
             for name in getattr(config, parameter):
                 try:
-                    model.frame_id(name)
+                    model.frame_id(name, role)
                 except FrameError as error:
                     raise FrameError(f'parameter "{parameter}": {error}') from None
 

@@ -7,7 +7,7 @@ from typing import Optional, Sequence
 import numpy as np
 import pinocchio as pin
 
-from wbk_ros.core.errors import FrameError, StaleKinematicsError, VelocityUnknownError
+from wbk_ros.core.errors import StaleKinematicsError, VelocityUnknownError
 from wbk_ros.core.frame_poses import FramePoseReader
 from wbk_ros.core.model import RobotModel
 from wbk_ros.core.reference_frames import (
@@ -35,9 +35,11 @@ class WholeBodyKinematics:
         self.contact_frames = tuple(contact_frames)
         self.contact_model = parse_contact_model(contact_model)
         self.reference_frame = parse_reference_frame(reference_frame)
-        link_ids = [_frame_id(model, name, 'link') for name in self.link_names]
-        self._contact_ids = [_frame_id(model, name, 'contact frame')
+        link_ids = [model.frame_id(name, 'link') for name in self.link_names]
+        self._contact_ids = [model.frame_id(name, 'contact frame')
                              for name in self.contact_frames]
+        self._coupling = model.coupling
+        """Set where mimic joints are driven here: Pinocchio runs the full q, v."""
         self._pose_reader = FramePoseReader(self.data, link_ids)
         self._jacobians: list = [None] * len(self._contact_ids)
         """The 6 x nv Jacobian of each contact frame at the last update."""
@@ -71,11 +73,12 @@ class WholeBodyKinematics:
     def update(self, q: np.ndarray, v: Optional[np.ndarray] = None) -> 'Kinematics':
         """Compute the kinematics of configuration q and, if given, velocity v."""
         model, data, frame = self.model.pin_model, self.data, self.reference_frame
-        pin.computeJointJacobians(model, data, q)
+        coupling = self._coupling
+        pin.computeJointJacobians(model, data, q if coupling is None else coupling.expand_q(q))
         pin.updateFramePlacements(model, data)
         jacobians = self._jacobians
         for k, frame_id in enumerate(self._contact_ids):
-            jacobians[k] = pin.getFrameJacobian(model, data, frame_id, frame)
+            jacobians[k] = self._independent(pin.getFrameJacobian(model, data, frame_id, frame))
         if v is not None:
             velocity = self._v
             velocity[:] = v
@@ -85,6 +88,10 @@ class WholeBodyKinematics:
                 self._velocities_flat.take(self._constraint_rows, 0, self._residual, 'clip')
         self._generation += 1
         return Kinematics(self, self._generation, v is not None)
+
+    def _independent(self, jacobian: np.ndarray) -> np.ndarray:
+        """Return a Jacobian in the independent joints: followers' columns folded into leaders'."""
+        return jacobian if self._coupling is None else jacobian.dot(self._coupling.fold)
 
     def _link_poses(self, generation: int, out: Optional[np.ndarray] = None) -> np.ndarray:
         """Poses of this generation: into `out` if given, else into the buffer read once."""
@@ -98,7 +105,8 @@ class WholeBodyKinematics:
     def _center_of_mass(self, generation: int, view: str) -> np.ndarray:
         """Return the view `view` (com or com_velocity) of this generation, computed once."""
         if self._com_generation != generation:
-            jacobian = pin.jacobianCenterOfMass(self.model.pin_model, self.data, False)
+            jacobian = self._independent(
+                pin.jacobianCenterOfMass(self.model.pin_model, self.data, False))
             com = self._pinocchio_com
             self._com[0] = self.data.com[0] if com is None else com
             jacobian.dot(self._v, self._com[1])
@@ -141,16 +149,16 @@ class Kinematics:
     def frame_placement(self, name: str) -> pin.SE3:
         """World placement `world_M_frame` of any frame (a copy)."""
         owner = self._check()
-        return pin.SE3(owner.data.oMf[_frame_id(owner.model, name, 'frame')])
+        return pin.SE3(owner.data.oMf[owner.model.frame_id(name)])
 
     def frame_jacobian(self, name: str,
                        reference_frame: 'str | pin.ReferenceFrame' = 'LOCAL_WORLD_ALIGNED'
                        ) -> np.ndarray:
         """6 x nv Jacobian of a frame's twist [linear; angular] in the given reference frame."""
         owner = self._check()
-        return pin.getFrameJacobian(
-            owner.model.pin_model, owner.data, _frame_id(owner.model, name, 'frame'),
-            parse_reference_frame(reference_frame))
+        return owner._independent(pin.getFrameJacobian(
+            owner.model.pin_model, owner.data, owner.model.frame_id(name),
+            parse_reference_frame(reference_frame)))
 
     def contact_jacobian(self) -> np.ndarray:
         """Stacked contact Jacobian J_c: rows-per-contact x nv blocks in contact_frames order."""
@@ -181,13 +189,6 @@ class Kinematics:
         owner = self._check()
         self._require_velocity('CoM velocity')
         return owner._center_of_mass(self._generation, 'com_velocity')
-
-
-def _frame_id(model: RobotModel, name: str, role: str) -> int:
-    try:
-        return model.frame_id(name)
-    except FrameError:
-        raise FrameError(f'{role} "{name}" not found in robot model "{model.name}"') from None
 
 
 def pinocchio_view(vectors) -> Optional[np.ndarray]:

@@ -2,21 +2,32 @@
 # SPDX-License-Identifier: Apache-2.0
 """The robot model: a URDF loaded into Pinocchio with a free-flyer root or a fixed base."""
 
+import contextlib
 from dataclasses import dataclass
 import enum
 import os
-from pathlib import Path
-import xml.etree.ElementTree as ElementTree
+import tempfile
+from typing import Optional
+from xml.etree import ElementTree
 
+import numpy as np
 import pinocchio as pin
 
+from wbk_ros.core.description import (
+    MAX_DESCRIPTION_BYTES,
+    parse_description,
+    read_description_file,
+    UrdfDescription,
+)
 from wbk_ros.core.errors import FrameError, ModelError
+from wbk_ros.core.frame_names import FrameResolver
+from wbk_ros.core.mimic import MimicCoupling
 
-MAX_DESCRIPTION_BYTES = 10 * 1024 * 1024
-"""Largest robot description accepted; real URDFs are well under 1 MiB."""
+__all__ = ['JointKind', 'JointSlot', 'MAX_DESCRIPTION_BYTES', 'RobotModel']
 
 LATE_PREFIX = '~'
 """Sorts after every name character, so renamed joints are built after their siblings."""
+ONE_DOF_TYPES = ('revolute', 'continuous', 'prismatic')
 
 
 class JointKind(enum.Enum):
@@ -39,12 +50,22 @@ class JointSlot:
 
 
 class RobotModel:
-    """A Pinocchio model of one URDF, with the names ROS messages use."""
+    """
+    A Pinocchio model of one URDF, with the names ROS messages use.
 
-    def __init__(self, pin_model: pin.Model, floating_base: bool):
+    q and v are the independent coordinates: `nq` and `nv` (6 + n with a floating base) leave
+    out every mimic joint. Where Pinocchio's native mimic builds the model they are Pinocchio's
+    own; otherwise `coupling` maps them onto the followers Pinocchio runs as ordinary joints.
+    """
+
+    def __init__(self, pin_model: pin.Model, floating_base: bool,
+                 coupling: Optional[MimicCoupling] = None, joint_types: Optional[dict] = None):
         self.pin_model = pin_model
         self.floating_base = floating_base
+        self.coupling = coupling
+        """None on the native path (Pinocchio drives the mimic joints itself)."""
         self.name: str = pin_model.name
+        self._frames = FrameResolver(pin_model, self.name)
         frames = pin_model.frames
         self.link_names: tuple = tuple(f.name for f in frames if f.type == pin.FrameType.BODY)
         """URDF links (Pinocchio BODY frames) in model order."""
@@ -52,131 +73,168 @@ class RobotModel:
         self.joint_slots: dict = {}
         """Independent movable joints by name, in model order."""
         self.mimic_joint_names: tuple = ()
-        self._classify_joints()
+        self._classify_joints(joint_types or {})
         self.joint_names: tuple = tuple(self.joint_slots)
         """Movable joints that JointState must provide (mimic joints excluded), model order."""
 
     @classmethod
     def from_xml(cls, xml: str, floating_base: bool = True) -> 'RobotModel':
         """Build the model of a URDF given as an XML string."""
-        root = _parse_description(xml)
-        late = _joints_to_visit_late(root)
+        description = parse_description(xml)
+        late = _joints_to_visit_late(description)
         if late:
-            xml = _rename_joints(root, {name: LATE_PREFIX + name for name in late})
+            xml = _rename_joints(description.root, {name: LATE_PREFIX + name for name in late})
+        coupling = None
         try:
-            if floating_base:
-                pin_model = pin.buildModelFromXML(xml, pin.JointModelFreeFlyer(), mimic=True)
-            else:
-                pin_model = pin.buildModelFromXML(xml, mimic=True)
-        except (ValueError, RuntimeError) as error:
-            raise ModelError(f'Pinocchio cannot build the model: {error}') from None
-        _restore_joint_names(pin_model, late)
-        return cls(pin_model, floating_base)
+            pin_model = _build(xml, floating_base, mimic=bool(description.mimics))
+        except ModelError:
+            if not description.mimics:
+                raise
+            pin_model = _build(xml, floating_base, mimic=False)
+            _restore_joint_names(pin_model, late)
+            coupling = MimicCoupling(pin_model, description.mimics)
+        else:
+            _restore_joint_names(pin_model, late)
+        return cls(pin_model, floating_base, coupling, description.joint_types)
 
     @classmethod
     def from_file(cls, path: 'str | os.PathLike', floating_base: bool = True) -> 'RobotModel':
-        """Build the model of a URDF file."""
-        path = Path(path)
-        if not path.is_file():
-            raise ModelError(f'URDF file not found: {path}')
-        if path.stat().st_size > MAX_DESCRIPTION_BYTES:
-            raise ModelError(f'URDF file {path} is over the {MAX_DESCRIPTION_BYTES} byte limit')
-        return cls.from_xml(path.read_text(encoding='utf-8'), floating_base)
+        """Build the model of a URDF file (decoded as its XML declaration says)."""
+        return cls.from_xml(read_description_file(path), floating_base)
 
     @property
     def nq(self) -> int:
-        """Size of the configuration q."""
-        return self.pin_model.nq
+        """Size of the configuration q, mimic joints left out."""
+        return self.coupling.nq if self.coupling else self.pin_model.nq
 
     @property
     def nv(self) -> int:
-        """Size of the generalized velocity v (6 + n with a floating base)."""
-        return self.pin_model.nv
+        """Size of the generalized velocity v (6 + n with a floating base, n independent)."""
+        return self.coupling.nv if self.coupling else self.pin_model.nv
 
     @property
     def root_joint_id(self) -> int:
         """Pinocchio joint the root link moves with (the free flyer, or the universe)."""
         return 1 if self.floating_base else 0
 
-    def frame_id(self, name: str) -> int:
-        """Pinocchio frame index of a link or other URDF frame."""
-        if not isinstance(name, str) or not self.pin_model.existFrame(name):
-            raise FrameError(f'Frame "{name}" not found in robot model "{self.name}"')
-        return self.pin_model.getFrameId(name)
+    def neutral(self) -> np.ndarray:
+        """Neutral configuration q: base at the origin, every joint at zero."""
+        full = pin.neutral(self.pin_model)
+        return full[self.coupling.q_keep] if self.coupling else full
 
-    def root_from_frame(self, name: str) -> pin.SE3:
+    def full_configuration(self, q: np.ndarray) -> np.ndarray:
+        """Pinocchio's configuration of q (followers set from their leaders); a copy."""
+        return self.coupling.expand_q(q).copy() if self.coupling else np.array(q, dtype=float)
+
+    def full_velocity(self, v: np.ndarray) -> np.ndarray:
+        """Pinocchio's velocity of v (followers set from their leaders); a copy."""
+        return self.coupling.expand_v(v).copy() if self.coupling else np.array(v, dtype=float)
+
+    def integrate(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """Return the configuration reached from q along velocity v in unit time (manifold)."""
+        full = pin.integrate(self.pin_model, self.full_configuration(q), self.full_velocity(v))
+        return full[self.coupling.q_keep] if self.coupling else full
+
+    def frame_id(self, name: str, role: str = 'frame') -> int:
+        """Return the frame index of a name: the link of that name first, else its one frame."""
+        return self._frames.frame_id(name, role)
+
+    def root_from_frame(self, name: str, role: str = 'frame') -> pin.SE3:
         """Placement `root_M_frame` of a frame rigidly attached to the root link."""
-        frame = self.pin_model.frames[self.frame_id(name)]
+        frame = self.pin_model.frames[self.frame_id(name, role)]
         if frame.parentJoint != self.root_joint_id:
             mover = self.pin_model.names[frame.parentJoint]
             raise FrameError(
-                f'Frame "{name}" is moved by joint "{mover}"; '
+                f'{role.capitalize()} "{name}" is moved by joint "{mover}"; '
                 f'the base frame must be fixed to the root link "{self.root_link}"')
         return frame.placement
 
-    def _classify_joints(self) -> None:
+    def _classify_joints(self, joint_types: dict) -> None:
         mimic = []
+        followers = self.coupling.follower_names if self.coupling else ()
         for joint_id in range(self.root_joint_id + 1, self.pin_model.njoints):
             joint = self.pin_model.joints[joint_id]
             name = self.pin_model.names[joint_id]
-            if joint.shortname() == 'JointModelMimic':
+            if joint.shortname() == 'JointModelMimic' or name in followers:
                 mimic.append(name)
-            elif joint.nq == 1 and joint.nv == 1:
-                self.joint_slots[name] = JointSlot(
-                    name, JointKind.SCALAR, joint.idx_q, joint.idx_v)
-            elif joint.nq == 2 and joint.nv == 1:
-                self.joint_slots[name] = JointSlot(
-                    name, JointKind.UNBOUNDED, joint.idx_q, joint.idx_v)
+            elif joint.nv == 1 and joint.nq in (1, 2):
+                kind = JointKind.SCALAR if joint.nq == 1 else JointKind.UNBOUNDED
+                self.joint_slots[name] = JointSlot(name, kind, *self._independent(joint))
             else:
+                urdf_type = joint_types.get(name, joint.shortname())
                 raise ModelError(
-                    f'joint "{name}" ({joint.shortname()}) has {joint.nv} degrees of freedom; '
-                    'sensor_msgs/JointState can only drive 1-DoF joints')
+                    f'joint "{name}" is a {urdf_type} joint with {joint.nv} degrees of freedom; '
+                    f'sensor_msgs/JointState drives only {", ".join(ONE_DOF_TYPES)} joints')
         self.mimic_joint_names = tuple(mimic)
 
-
-def _parse_description(xml: str) -> ElementTree.Element:
-    """Parse a URDF, refusing one that is empty, oversized, entity-laden or without links."""
-    if not isinstance(xml, str) or not xml.strip():
-        raise ModelError('robot description is empty')
-    size = len(xml.encode('utf-8', errors='replace'))
-    if size > MAX_DESCRIPTION_BYTES:
-        raise ModelError(
-            f'robot description is {size} bytes, over the {MAX_DESCRIPTION_BYTES} byte limit')
-    if '<!DOCTYPE' in xml or '<!ENTITY' in xml:
-        raise ModelError('robot description declares a DOCTYPE or XML entities; URDF needs none')
-    try:
-        root = ElementTree.fromstring(xml)
-    except ElementTree.ParseError as error:
-        raise ModelError(f'robot description is not well-formed XML: {error}') from None
-    if root.tag != 'robot':
-        raise ModelError(f'robot description has root element <{root.tag}>, not <robot>')
-    if root.find('link') is None:
-        raise ModelError(f'robot description "{root.get("name", "")}" has no <link>')
-    return root
+    def _independent(self, joint) -> tuple:
+        """(idx_q, idx_v) of a joint in the independent coordinates."""
+        if self.coupling is None:
+            return joint.idx_q, joint.idx_v
+        return self.coupling.independent_q[joint.idx_q], self.coupling.independent_v[joint.idx_v]
 
 
-def _joints_to_visit_late(root: ElementTree.Element) -> set:
+def _build(xml: str, floating_base: bool, mimic: bool) -> pin.Model:
+    """Build with Pinocchio; a refusal becomes one line in the URDF parser's own words."""
+    root = (pin.JointModelFreeFlyer(),) if floating_base else ()
+    with _stderr_lines() as parser_lines:
+        try:
+            return pin.buildModelFromXML(xml, *root, mimic=mimic)
+        except (ValueError, RuntimeError) as error:
+            failure = error
+    raise ModelError(f'Pinocchio cannot build the model: {_one_line(failure, parser_lines)}')
+
+
+def _one_line(error: Exception, parser_lines: list) -> str:
+    """Return a Pinocchio error's message without C++ locations, urdfdom's reason first."""
+    text = str(error)
+    if 'message:' in text:
+        text = text.split('message:', 1)[1]
+    words = ' '.join(line.strip() for line in text.splitlines() if line.strip())
+    reasons = [line.split('Error:', 1)[1].strip() for line in parser_lines
+               if line.strip().startswith('Error:')]
+    return f'{reasons[0]} ({words})' if reasons else words
+
+
+@contextlib.contextmanager
+def _stderr_lines():
+    """Capture what C++ writes to file descriptor 2 (urdfdom's reasons); pass it on after."""
+    lines: list = []
+    with tempfile.TemporaryFile(mode='w+b') as capture:
+        saved = os.dup(2)
+        os.dup2(capture.fileno(), 2)
+        try:
+            yield lines
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            capture.seek(0)
+            text = capture.read().decode(errors='replace')
+            lines.extend(text.splitlines())
+            if text and not any(line.strip().startswith('Error:') for line in lines):
+                os.write(2, text.encode())
+
+
+def _joints_to_visit_late(description: UrdfDescription) -> set:
     """
     Joints whose subtree holds a mimic joint whose leader lies outside that subtree.
 
     Pinocchio needs each mimic leader built before its follower, and builds sibling joints in
     name order; renaming these joints to sort last puts every leader first.
     """
-    leader_of, children = {}, {}
-    for joint in root.findall('joint'):
-        parent, child, mimic = joint.find('parent'), joint.find('child'), joint.find('mimic')
-        if parent is None or child is None:
-            continue
-        children.setdefault(parent.get('link'), []).append((joint.get('name'), child.get('link')))
-        if mimic is not None:
-            leader_of[joint.get('name')] = mimic.get('joint')
-    if not leader_of:
+    if not description.mimics:
         return set()
+    children = {}
+    for joint in description.root.findall('joint'):
+        parent, child = joint.find('parent'), joint.find('child')
+        if parent is not None and child is not None:
+            children.setdefault(parent.get('link'), []).append(
+                (joint.get('name'), child.get('link')))
     late = set()
     for joint, link in (pair for pairs in children.values() for pair in pairs):
         subtree = _subtree_joints(joint, link, children)
-        if any(follower in subtree and leader not in subtree
-               for follower, leader in leader_of.items()):
+        if any(follower in subtree and tag.leader not in subtree
+               for follower, tag in description.mimics.items()):
             late.add(joint)
     return late
 

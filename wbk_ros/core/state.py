@@ -76,7 +76,7 @@ class RobotState:
 
     def __init__(self, model: RobotModel, base_frame: Optional[str] = None):
         self.model = model
-        self.q = pin.neutral(model.pin_model)
+        self.q = model.neutral()
         self.v = np.zeros(model.nv)
         self._slot_names = model.joint_names
         self._slot_index = {name: i for i, name in enumerate(self._slot_names)}
