@@ -18,6 +18,16 @@
   <exec_depend>pinocchio</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
+  <!-- wbk_bag: bags, MCAP stream reading (cut-short recordings), chunk codecs, report, progress -->
+  <exec_depend>python3-rosbags-pip</exec_depend>
+  <exec_depend>python3-mcap-pip</exec_depend>
+  <exec_depend>python3-zstandard</exec_depend>
+  <exec_depend>python3-lz4</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-tqdm</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>

@@ -33,8 +33,9 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-            'wbk_node = wbk_ros.node_main:main',
-            'wbk_demo = wbk_ros.demo_main:main',
+            'wbk_node = wbk_ros.node.main:main',
+            'wbk_demo = wbk_ros.demo.main:main',
+            'wbk_bag = wbk_ros.bag.main:main',
         ],
     },
 )

@@ -27,7 +27,7 @@ from rclpy.qos import QoSProfile
 from rclpy.task import Future
 from sensor_msgs.msg import JointState
 
-from wbk_ros.serialized_message import STAMP, STAMP_OFFSET
+from wbk_ros.wire.cdr import STAMP, STAMP_OFFSET
 
 HERE = Path(__file__).resolve().parent
 JOINT_PERIOD_NS = 1_000_000

@@ -19,11 +19,10 @@ from rclpy.node import Node
 from rclpy.serialization import serialize_message
 from sensor_msgs.msg import JointState
 
-from wbk_ros import conversions
-from wbk_ros.executors import EXECUTORS, make_executor, spin_until_shutdown
-from wbk_ros.node import INPUT_QOS, OUTPUT_QOS
-from wbk_ros.output_pipeline import raw_sender
-from wbk_ros.serialized_message import STAMP_BYTES
+from wbk_ros.node.executors import EXECUTORS, make_executor, spin_until_shutdown
+from wbk_ros.node.qos import INPUT_QOS, OUTPUT_QOS
+from wbk_ros.wire import conversions
+from wbk_ros.wire.cdr import STAMP_BYTES
 
 
 def prebuilt_poses(poses: int) -> PoseArray:
@@ -53,7 +52,7 @@ class RawRelay(Node):
     def __init__(self, poses: int):
         super().__init__('wbk')
         self.buffer = bytearray(serialize_message(prebuilt_poses(poses)))
-        self.send = raw_sender(self.create_publisher(PoseArray, '~/link_poses', OUTPUT_QOS))
+        self.send = self.create_publisher(PoseArray, '~/link_poses', OUTPUT_QOS).handle.publish_raw
         self.create_subscription(JointState, 'joint_states', self._on_joint_state, INPUT_QOS,
                                  raw=True)
 

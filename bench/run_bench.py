@@ -195,7 +195,7 @@ the machine does not fall on one of them alone."""
 
 def end_to_end_stage(seconds: float = END_TO_END_SECONDS) -> dict:
     """Stage 5 on Talos, 2 contacts: node and relay under both executors, the raw relay once."""
-    from wbk_ros.executors import DEFAULT_EXECUTOR
+    from wbk_ros.node.executors import DEFAULT_EXECUTOR
     path, _, contacts = ROBOTS['talos']
     model = RobotModel.from_file(robot_urdf(path))
     q, v, names, positions, velocities = inputs(model)

@@ -10,6 +10,7 @@ from nav_msgs.msg import Odometry
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
+from rclpy.experimental import EventsExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
@@ -27,8 +28,9 @@ class Harness:
     def __init__(self, parameters: dict, executor_class=SingleThreadedExecutor):
         self.context = Context()
         rclpy.init(context=self.context)
-        self.node = WbkNode(context=self.context, parameter_overrides=[
-            Parameter(name, value=value) for name, value in parameters.items()])
+        overrides = [Parameter(name, value=value) for name, value in parameters.items()]
+        self.node = WbkNode(message_info=executor_class is not EventsExecutor,
+                            context=self.context, parameter_overrides=overrides)
         self.tester = rclpy.create_node('tester', context=self.context)
         self.executor = executor_class(context=self.context)
         self.executor.add_node(self.node)

@@ -14,7 +14,7 @@ class Block:
         if name == "rclpy" or name.startswith("rclpy."):
             raise ImportError("rclpy is blocked in this test")
 sys.meta_path.insert(0, Block())
-import wbk_ros.core, wbk_ros.stepping_gait
+import wbk_ros.core, wbk_ros.demo.gait
 from wbk_ros.core import RobotModel, RobotState, WholeBodyKinematics
 model = RobotModel.from_file("config/demo_humanoid.urdf")
 WholeBodyKinematics(model).update(RobotState(model).q)

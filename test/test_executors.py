@@ -9,7 +9,7 @@ import pytest
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import ExternalShutdownException
-from wbk_ros.executors import EXECUTORS, spin_until_shutdown
+from wbk_ros.node.executors import EXECUTORS, spin_until_shutdown
 
 
 @pytest.mark.parametrize('name', sorted(EXECUTORS))

@@ -17,7 +17,7 @@ from ros_harness import Harness
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 from wbk_ros.core import RobotModel
-from wbk_ros.stepping_gait import STEP_PERIOD, SteppingGait
+from wbk_ros.demo.gait import STEP_PERIOD, SteppingGait
 import yaml
 
 
@@ -182,7 +182,7 @@ def test_joint_states_without_velocities_give_poses_but_no_residuals(talos_harne
     h.spin_for(0.1)
     assert h.received['residual'] == []
     contacts = h.diagnostics()['contacts']
-    assert 'no joint velocities' in contacts[1]
+    assert contacts[1].startswith('residuals not published: no velocity for 32 joints: ')
 
 
 def test_model_from_the_latched_topic_is_replaced_and_a_bad_one_is_refused():
@@ -221,6 +221,6 @@ def test_sim_time_stamps_zero_stamped_joint_states_with_the_clock(talos):
         poses = h.send(odom, joints)
         assert (poses.header.stamp.sec, poses.header.stamp.nanosec) == (1000, 500_000_000)
         assert h.node.health.events['zero_stamp'] == 1
-        assert h.node.odometry_age_s() == pytest.approx(0.1)
+        assert h.node.processor.odometry_age_s() == pytest.approx(0.1)
     finally:
         h.close()

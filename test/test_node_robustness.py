@@ -19,9 +19,9 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from ros_harness import Harness
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
-from wbk_ros import conversions
 from wbk_ros.core import RobotModel, RobotState, WholeBodyKinematics
-from wbk_ros.stepping_gait import SteppingGait
+from wbk_ros.demo.gait import SteppingGait
+from wbk_ros.wire import conversions
 
 
 BEST_EFFORT = QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT)
@@ -126,7 +126,7 @@ def test_odometry_silence_warns_after_the_timeout_and_recovers(demo):
     h.send(*valid_pair(gait, 0.0))
     h.spin_for(0.3)
     level, message, _ = h.diagnostics()['inputs']
-    assert (level, message) == (1, 'odometry older than odom_timeout')
+    assert (level, message) == (1, 'no odometry for longer than odom_timeout')
     reports = len(h.received['diagnostics'])
     deadline = time.monotonic() + 4.0
     while len(h.received['diagnostics']) < reports + 2 and time.monotonic() < deadline:

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
-from wbk_ros.serialized_inputs import JointStateReader, MalformedMessageError, OdometryReader
+from wbk_ros.wire.cdr import MalformedMessageError
+from wbk_ros.wire.inputs import JointStateReader, OdometryReader
 
 FLOATS = st.floats(allow_nan=False, width=64)
 TEXT = st.text(max_size=30)

@@ -7,27 +7,26 @@ rclpy leaves CDR alignment padding as whatever its buffer held (seen: b'clp'); t
 zeros there. So the bytes must be equal everywhere but at the padding positions this test
 computes from the CDR alignment rules, where the node's bytes must be zero.
 """
+import logging
 
-from conftest import robot_urdf, TALOS
 from geometry_msgs.msg import PointStamped, PoseArray, TwistStamped, Vector3Stamped
 from hypothesis import given, settings, strategies as st
 from kinematics_reference import random_state
 from messages import joint_state, odometry
 import numpy as np
 import pytest
-import rclpy
-from rclpy.parameter import Parameter
 from rclpy.serialization import deserialize_message, serialize_message
+from recording_sink import RecordingSink
 from std_msgs.msg import Float64MultiArray
-from wbk_ros import conversions
 from wbk_ros.core import WholeBodyKinematics
-from wbk_ros.node import WbkNode
-from wbk_ros.serialized_message import (
+from wbk_ros.pipeline.config import config_from_values
+from wbk_ros.pipeline.logs import ThrottledLog
+from wbk_ros.pipeline.processor import InputProcessor
+from wbk_ros.wire import conversions
+from wbk_ros.wire.cdr import LayoutError, STAMP, STAMP_BYTES
+from wbk_ros.wire.templates import (
     FramedMessage,
-    LayoutError,
     SerializedMessage,
-    STAMP,
-    STAMP_BYTES,
 )
 
 FLOATS = st.floats(allow_nan=False, width=64)
@@ -140,43 +139,21 @@ def test_a_message_whose_values_are_not_last_is_refused():
         SerializedMessage(PointStamped(), fill_header_only, (3,))
 
 
-class Recorder:
-    """Stands in for a publisher's raw send and keeps a copy of what it was given."""
-
-    def __init__(self):
-        self.payloads = []
-
-    def publish(self, payload: bytearray):
-        assert isinstance(payload, (bytes, bytearray))
-        self.payloads.append(bytes(payload))
-
-
 @pytest.mark.parametrize('reference_frame', ['LOCAL_WORLD_ALIGNED', 'LOCAL'])
-def test_every_node_output_is_rclpy_serialization_of_the_same_message(talos, reference_frame):
+def test_every_output_is_rclpy_serialization_of_the_same_message(talos, reference_frame):
     contacts = ['left_sole_link', 'right_sole_link']
-    rclpy.init()
-    try:
-        node = WbkNode(parameter_overrides=[
-            Parameter('urdf_path', value=str(robot_urdf(TALOS))),
-            Parameter('contact_frames', value=contacts),
-            Parameter('reference_frame', value=reference_frame),
-            Parameter('publish_jacobians', value=True)])
-        recorders = {name: Recorder() for name in
-                     ('pub_poses', 'pub_com', 'pub_com_velocity', 'pub_residual', 'pub_jacobian')}
-        for name, recorder in recorders.items():
-            node.pipeline.send[name] = recorder.publish
-        twist_recorders = [Recorder() for _ in contacts]
-        node.pipeline.send_twists = [recorder.publish for recorder in twist_recorders]
-        q, v = random_state(talos, np.random.default_rng(5))
-        names = list(talos.joint_names)
-        node._on_odometry(serialize_message(
-            odometry(q[:7], v[:6], 'base_link', 3.25, frame='map')))
-        msg = joint_state(names, [q[talos.joint_slots[n].idx_q] for n in names],
-                          [v[talos.joint_slots[n].idx_v] for n in names], 3.25)
-        node._on_joint_state(serialize_message(msg))
-        node.destroy_node()
-    finally:
-        rclpy.shutdown()
+    sink = RecordingSink()
+    processor = InputProcessor(config_from_values({
+        'contact_frames': contacts, 'reference_frame': reference_frame,
+        'publish_jacobians': True}), sink, lambda: 0, ThrottledLog(logging.getLogger('test')))
+    processor.use_model(talos)
+    q, v = random_state(talos, np.random.default_rng(5))
+    names = list(talos.joint_names)
+    processor.on_odometry(serialize_message(
+        odometry(q[:7], v[:6], 'base_link', 3.25, frame='map')), 0)
+    msg = joint_state(names, [q[talos.joint_slots[n].idx_q] for n in names],
+                      [v[talos.joint_slots[n].idx_v] for n in names], 3.25)
+    processor.on_joint_state(serialize_message(msg), 0)
     k = WholeBodyKinematics(talos, contact_frames=contacts,
                             reference_frame=reference_frame).update(q, v)
     stamp = (msg.header.stamp.sec, msg.header.stamp.nanosec)
@@ -189,18 +166,19 @@ def test_every_node_output_is_rclpy_serialization_of_the_same_message(talos, ref
     conversions.fill_array(residual, k.contact_residual())
     jacobian = conversions.labelled_array(('row', 'column'), (6, talos.nv))
     conversions.fill_array(jacobian, k.contact_jacobian())
-    expected = {'pub_poses': stamped(poses, 'map', stamp),
-                'pub_com': stamped(com, 'map', stamp),
-                'pub_com_velocity': stamped(com_velocity, 'map', stamp),
-                'pub_residual': residual, 'pub_jacobian': jacobian}
-    counts = {'pub_poses': 7 * len(talos.link_names), 'pub_com': 3, 'pub_com_velocity': 3,
-              'pub_residual': 6, 'pub_jacobian': 6 * talos.nv}
-    for name, msg in expected.items():
-        assert len(recorders[name].payloads) == 1, name
-        assert_same_bytes(recorders[name].payloads[0], msg, counts[name])
-    for contact, twist, recorder in zip(contacts, k.contact_velocities(), twist_recorders):
+    expected = {'~/link_poses': stamped(poses, 'map', stamp),
+                '~/com': stamped(com, 'map', stamp),
+                '~/com_velocity': stamped(com_velocity, 'map', stamp),
+                '~/contact_residual': residual, '~/contact_jacobian': jacobian}
+    counts = {'~/link_poses': 7 * len(talos.link_names), '~/com': 3, '~/com_velocity': 3,
+              '~/contact_residual': 6, '~/contact_jacobian': 6 * talos.nv}
+    for topic, msg in expected.items():
+        assert len(sink.payloads(topic)) == 1, topic
+        assert_same_bytes(sink.payloads(topic)[0], msg, counts[topic])
+    for contact, twist in zip(contacts, k.contact_velocities()):
         msg = TwistStamped()
         conversions.fill_twist(msg, twist)
         frame = contact if reference_frame == 'LOCAL' else 'map'
-        assert len(recorder.payloads) == 1
-        assert_same_bytes(recorder.payloads[0], stamped(msg, frame, stamp), 6)
+        payloads = sink.payloads(f'~/contacts/{contact}/twist')
+        assert len(payloads) == 1
+        assert_same_bytes(payloads[0], stamped(msg, frame, stamp), 6)

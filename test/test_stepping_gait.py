@@ -5,7 +5,7 @@ from conftest import DEMO_URDF
 import numpy as np
 import pinocchio as pin
 from wbk_ros.core import RobotModel, RobotState, WholeBodyKinematics
-from wbk_ros.stepping_gait import STEP_PERIOD, SteppingGait
+from wbk_ros.demo.gait import STEP_PERIOD, SteppingGait
 
 
 def test_stance_sole_stays_put_and_the_swing_sole_moves():

@@ -26,7 +26,12 @@ LICENSE = re.compile(
     r'^# Copyright \d{4} wbk_ros developers\n# SPDX-License-Identifier: Apache-2.0\n')
 C_LICENSE = re.compile(
     r'^/\*\n \* Copyright \d{4} wbk_ros developers\n \* SPDX-License-Identifier: Apache-2.0\n')
-ROS_PACKAGES = ['rclpy', 'std_msgs', 'geometry_msgs', 'sensor_msgs', 'nav_msgs', 'diagnostic_msgs']
+ROS_PACKAGES = ['rclpy', 'std_msgs', 'geometry_msgs', 'sensor_msgs', 'nav_msgs', 'diagnostic_msgs',
+                'ament_index_python', 'rcl_interfaces', 'builtin_interfaces']
+BAG_KEYS = {'python3-rosbags-pip': 'rosbags', 'python3-mcap-pip': 'mcap',
+            'python3-zstandard': 'zstandard', 'python3-lz4': 'lz4',
+            'python3-matplotlib': 'matplotlib', 'python3-tqdm': 'tqdm'}
+"""wbk_bag's rosdep keys and the module each installs."""
 SYSTEM_KEYS = ['pinocchio', 'python3-numpy', 'python3-yaml', 'python3-pytest',
                'python3-hypothesis', 'ament_flake8', 'ament_pep257']
 
@@ -61,8 +66,8 @@ def test_the_compiled_pose_helper_is_built_where_the_tests_run():
 
 
 def test_no_print_in_the_node():
-    node_modules = [p for p in (PACKAGE_DIR / 'wbk_ros').rglob('*.py')
-                    if p.name not in ('status_monitor.py', 'demo_main.py')]
+    node_modules = [p for part in ('core', 'wire', 'pipeline', 'node')
+                    for p in (PACKAGE_DIR / 'wbk_ros' / part).rglob('*.py')]
     assert [p.name for p in node_modules if re.search(r'\bprint\(', p.read_text())] == []
 
 
@@ -71,8 +76,9 @@ def test_package_xml_is_format_3_with_real_keys():
     assert package.package_format == 3 and package.name == 'wbk_ros'
     assert package.get_build_type() == 'ament_python'
     exec_keys = {d.name for d in package.exec_depends}
-    assert exec_keys == set(ROS_PACKAGES) | {'pinocchio', 'python3-numpy', 'python3-yaml'}
-    for name in ROS_PACKAGES:
+    assert exec_keys == set(ROS_PACKAGES) | {'pinocchio', 'python3-numpy', 'python3-yaml'} | set(
+        BAG_KEYS)
+    for name in ROS_PACKAGES + list(BAG_KEYS.values()):
         __import__(name)
     assert {d.name for d in package.test_depends} <= set(SYSTEM_KEYS)
     assert {d.name for d in package.build_depends} == {'python3-dev'}, 'headers for the helper'

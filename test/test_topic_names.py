@@ -3,7 +3,8 @@
 """Frame names become valid topic tokens the documented way."""
 import pytest
 from rclpy.validate_topic_name import validate_topic_name
-from wbk_ros.topic_names import contact_twist_topic, topic_token
+from wbk_ros.pipeline.outputs import contact_twist
+from wbk_ros.pipeline.topic_names import topic_token
 
 
 @pytest.mark.parametrize('frame, token', [
@@ -19,4 +20,4 @@ def test_tokens(frame, token):
 
 @pytest.mark.parametrize('frame', ['l_sole', 'foot.left-1', '3d/cam', 'ü-frame', '__x__'])
 def test_contact_topics_are_valid_ros_names(frame):
-    assert validate_topic_name(contact_twist_topic(frame).replace('~', '/node'))
+    assert validate_topic_name(contact_twist(frame).topic.replace('~', '/node'))

@@ -9,9 +9,11 @@ Data flows one way: a URDF becomes a `RobotModel`; joint and base inputs become 
 
 from wbk_ros.core.errors import (
     ConfigError,
+    DuplicateNameError,
     FrameError,
     LengthMismatchError,
     ModelError,
+    NoKnownJointsError,
     NonFiniteError,
     NonUnitQuaternionError,
     OutOfRangeError,
@@ -29,11 +31,13 @@ from wbk_ros.core.state import JointUpdate, RobotState
 __all__ = [
     'ConfigError',
     'ContactModel',
+    'DuplicateNameError',
     'FrameError',
     'JointUpdate',
     'Kinematics',
     'LengthMismatchError',
     'ModelError',
+    'NoKnownJointsError',
     'NonFiniteError',
     'NonUnitQuaternionError',
     'OutOfRangeError',

@@ -43,6 +43,23 @@ class OutOfRangeError(StateError):
     reason = 'out_of_range'
 
 
+class DuplicateNameError(StateError):
+    """A joint message names one joint twice."""
+
+    reason = 'duplicate_name'
+
+
+class NoKnownJointsError(StateError):
+    """A joint message names no joint the model drives (empty, or only unknown or mimic names)."""
+
+    reason = 'no_known_joints'
+
+    def __init__(self, message: str, unknown: tuple = ()):
+        super().__init__(message)
+        self.unknown = unknown
+        """The names it carried that are no joints of the model."""
+
+
 class ZeroQuaternionError(StateError):
     """An orientation quaternion has (near) zero norm."""
 

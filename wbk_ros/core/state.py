@@ -12,7 +12,9 @@ import pinocchio as pin
 
 from wbk_ros.core.errors import (
     ConfigError,
+    DuplicateNameError,
     LengthMismatchError,
+    NoKnownJointsError,
     NonFiniteError,
     NonUnitQuaternionError,
     OutOfRangeError,
@@ -98,10 +100,24 @@ class RobotState:
         self._base_M_root = root_M_base.inverse()
         self._base_twist_to_root = root_M_base.action.copy()
 
+    def rebase(self, base_frame: Optional[str]) -> None:
+        """Take odometry of another base frame: joint values are kept, the base is forgotten."""
+        self._set_base_frame(base_frame or self.model.root_link)
+        self.forget_base()
+
+    def forget_base(self) -> None:
+        """Drop the base pose and twist (a floating base waits for new odometry)."""
+        self.base_known = not self.model.floating_base
+
     @property
     def missing_joints(self) -> tuple:
         """Movable joints whose position has not arrived yet."""
         return tuple(n for n, known in zip(self._slot_names, self._position_known) if not known)
+
+    @property
+    def joints_without_velocity(self) -> tuple:
+        """Movable joints whose latest input carried no velocity."""
+        return tuple(n for n, known in zip(self._slot_names, self._velocity_known) if not known)
 
     @property
     def joints_complete(self) -> bool:
@@ -143,9 +159,15 @@ class RobotState:
         Merge joint positions [rad or m] and velocities by name; empty arrays are absent.
 
         Continuous joints enter q as (cos, sin); mimic joints are ignored (they follow their
-        leader). The whole message is refused, changing nothing, if any array is malformed.
+        leader). The whole message is refused, changing nothing, if any array is malformed, a
+        name is given twice, or no name is a joint the model drives (a model without joints
+        takes any message, so a joint state still triggers an update).
         """
         layout = self._layout(names)
+        if not layout.drives_joints and self._slot_names:
+            raise NoKnownJointsError(
+                f'none of the {layout.size} joint names is a joint of model "{self.model.name}"',
+                layout.update.unknown)
         pos = _values(positions, layout.size, 'position')
         vel = _values(velocities, layout.size, 'velocity')
         q = self.q
@@ -163,7 +185,7 @@ class RobotState:
             if not self._velocities_complete:
                 self._velocity_known[layout.slots] = True
                 self._velocities_complete = bool(np.logical_and.reduce(self._velocity_known))
-        elif layout.drives_joints:
+        else:
             self._velocity_known[layout.slots] = False
             self._velocities_complete = False
         return layout.update
@@ -186,6 +208,9 @@ class RobotState:
         msg_scalar, q_scalar, msg_unbounded, q_cos = [], [], [], []
         msg_all, v_all, slot_ids = [], [], []
         unknown, mimic = [], []
+        if len(set(names)) != len(names):
+            twice = sorted({name for name in names if names.count(name) > 1})
+            raise DuplicateNameError(f'joint names given twice: {" ".join(twice)[:200]}')
         for i, name in enumerate(names):
             slot = slots.get(name)
             if slot is None:

@@ -1,6 +1,6 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Counters and timings the node keeps for diagnostics; plain Python, bounded in size."""
+"""Counters and timings kept for diagnostics; plain Python, bounded in size."""
 
 from collections import Counter
 from dataclasses import dataclass, field
@@ -8,14 +8,17 @@ import math
 
 MAX_NAMES_REPORTED = 32
 """Unknown joint names remembered; a flood of random names cannot grow memory."""
+MAX_NAME_LENGTH = 64
+"""Characters of one unknown name reported; longer ones are cut with an ellipsis."""
 
 
 @dataclass
 class RateMeter:
-    """Messages counted over the current diagnostics period."""
+    """Messages counted, and messages seen lost before they were taken, over a period."""
 
     total: int = 0
     _period_count: int = 0
+    _period_lost: int = 0
     last_receipt_ns: int = 0
 
     def tick(self, now_ns: int) -> None:
@@ -24,11 +27,16 @@ class RateMeter:
         self._period_count += 1
         self.last_receipt_ns = now_ns
 
-    def take_rate(self, period_s: float) -> float:
-        """Rate [Hz] over the period just ended; starts a new period."""
-        rate = self._period_count / period_s if period_s > 0 else 0.0
-        self._period_count = 0
-        return rate
+    def lost(self, count: int) -> None:
+        """Count messages a publisher sent that never reached the callback."""
+        self._period_lost += count
+
+    def take_rates(self, period_s: float) -> tuple:
+        """(taken, sent) rates [Hz] over the period just ended; starts a new period."""
+        taken = self._period_count / period_s if period_s > 0 else 0.0
+        sent = (self._period_count + self._period_lost) / period_s if period_s > 0 else 0.0
+        self._period_count = self._period_lost = 0
+        return taken, sent
 
     def age_s(self, now_ns: int) -> float:
         """Seconds since the last message; inf before the first."""
@@ -74,4 +82,5 @@ class InputHealth:
         for name in names:
             if len(self.unknown_names) >= MAX_NAMES_REPORTED:
                 return
-            self.unknown_names.add(name)
+            self.unknown_names.add(name if len(name) <= MAX_NAME_LENGTH
+                                   else name[:MAX_NAME_LENGTH - 1] + '\u2026')

@@ -11,7 +11,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from std_msgs.msg import Float64MultiArray
 
-from wbk_ros.conversions import stamp_ns
+from wbk_ros.wire.conversions import stamp_ns
 
 
 class StatusMonitor(Node):

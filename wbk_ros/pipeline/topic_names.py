@@ -1,6 +1,6 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Topic names derived from frame names."""
+"""Topic name tokens derived from frame names."""
 
 import re
 
@@ -20,8 +20,3 @@ def topic_token(frame: str) -> str:
     if not token or token[0].isdigit():
         token = '_' + token.lstrip('_')
     return token
-
-
-def contact_twist_topic(frame: str) -> str:
-    """Private topic of a contact frame's twist: `~/contacts/<token>/twist`."""
-    return f'~/contacts/{topic_token(frame)}/twist'

@@ -16,17 +16,22 @@ from typing import NamedTuple, Optional
 
 import numpy as np
 
-from wbk_ros.serialized_message import STAMP, STAMP_OFFSET, UINT32
+from wbk_ros.wire.cdr import (
+    aligned,
+    check_header,
+    doubles,
+    doubles_offset,
+    FRAME_ID,
+    MalformedMessageError,
+    padding,
+    STAMP,
+    STAMP_OFFSET,
+    UINT32,
+)
 
-FRAME_ID = STAMP_OFFSET + STAMP.size
-"""Where a stamped message's header frame_id (its length first) starts."""
 COVARIANCE_BYTES = 36 * 8
 POSE_AND_TWIST = struct.Struct(f'<7d{COVARIANCE_BYTES}x6d')
 """An Odometry's pose, its covariance (skipped) and its twist: one block after the frames."""
-
-
-class MalformedMessageError(ValueError):
-    """The bytes end early or a length runs past them."""
 
 
 class JointMessage(NamedTuple):
@@ -59,7 +64,7 @@ class _Reader:
         self.data, self.position = data, position
 
     def align(self, size: int) -> None:
-        self.position += -(self.position - STAMP_OFFSET) % size
+        self.position += padding(self.position, size)
 
     def aligned(self, size: int) -> int:
         """Align, and return the position."""
@@ -89,9 +94,9 @@ class _Reader:
     def float64s(self) -> tuple:
         count_at = self.aligned(4)
         count = self.uint32()
-        self.position = _doubles_offset(count_at, count)
+        self.position = doubles_offset(count_at, count)
         start = self._take(8 * count)
-        return _doubles(count).unpack_from(self.data, start)
+        return doubles(count).unpack_from(self.data, start)
 
 
 class _Layout(NamedTuple):
@@ -103,11 +108,11 @@ class _Layout(NamedTuple):
     """
 
     size: int
-    names: int
-    positions_count: int
-    position_count: int
-    velocities_count: int
-    velocity_count: int
+    names_at: int
+    positions_count_at: int
+    n_positions: int
+    velocities_count_at: int
+    n_velocities: int
     positions_at: int
     velocities_at: int
     """Where the float64 values start."""
@@ -115,33 +120,22 @@ class _Layout(NamedTuple):
     velocity_values: struct.Struct
 
     @classmethod
-    def of(cls, size: int, names: int, positions_count: int, position_count: int,
-           velocities_count: int, velocity_count: int) -> '_Layout':
+    def of(cls, size: int, names_at: int, positions_count_at: int, n_positions: int,
+           velocities_count_at: int, n_velocities: int) -> '_Layout':
         """Build the layout, working out where each array's values start."""
-        return cls(size, names, positions_count, position_count, velocities_count,
-                   velocity_count, _doubles_offset(positions_count, position_count),
-                   _doubles_offset(velocities_count, velocity_count), _doubles(position_count),
-                   _doubles(velocity_count))
+        return cls(size, names_at, positions_count_at, n_positions, velocities_count_at,
+                   n_velocities, doubles_offset(positions_count_at, n_positions),
+                   doubles_offset(velocities_count_at, n_velocities), doubles(n_positions),
+                   doubles(n_velocities))
 
     def matches(self, data: bytes) -> bool:
         """Tell whether `data`, of a name list checked apart, has its parts where these are."""
         if len(data) != self.size:
             return False
         frame_end = FRAME_ID + 4 + UINT32.unpack_from(data, FRAME_ID)[0]
-        return (frame_end + -(frame_end - STAMP_OFFSET) % 4 == self.names
-                and UINT32.unpack_from(data, self.positions_count)[0] == self.position_count
-                and UINT32.unpack_from(data, self.velocities_count)[0] == self.velocity_count)
-
-
-def _doubles(count: int) -> struct.Struct:
-    """Return the layout of `count` little-endian float64 values."""
-    return struct.Struct(f'<{count}d')
-
-
-def _doubles_offset(count_at: int, count: int) -> int:
-    """Return where a float64 sequence's values start: after its count, 8-aligned when any."""
-    start = count_at + 4
-    return start + -(start - STAMP_OFFSET) % 8 if count else start
+        return (aligned(frame_end, 4) == self.names_at
+                and UINT32.unpack_from(data, self.positions_count_at)[0] == self.n_positions
+                and UINT32.unpack_from(data, self.velocities_count_at)[0] == self.n_velocities)
 
 
 class JointStateReader:
@@ -163,9 +157,11 @@ class JointStateReader:
         """Return the stamp, names, positions and velocities of a serialized JointState."""
         if len(data) < FRAME_ID + 4:
             raise MalformedMessageError(f'{len(data)} bytes cannot hold a JointState')
+        check_header(data, 'JointState')
         sec, nanosec = STAMP.unpack_from(data, STAMP_OFFSET)
         layout = self._layout
-        if layout is not None and layout.matches(data) and self._names_match(data, layout.names):
+        if (layout is not None and layout.matches(data)
+                and self._names_match(data, layout.names_at)):
             return JointMessage(sec, nanosec, self._names,
                                 layout.position_values.unpack_from(data, layout.positions_at),
                                 layout.velocity_values.unpack_from(data, layout.velocities_at))
@@ -269,6 +265,7 @@ class OdometryReader:
 
     def read(self, data: bytes) -> OdometryMessage:
         """Return the stamp, frames, pose and twist of a serialized Odometry."""
+        check_header(data, 'Odometry')
         layout = self._layout
         if layout is None or not layout.matches(data):
             layout = self._layout = _OdometryLayout.of(data)

@@ -11,7 +11,6 @@ once, checks them by deserializing with rclpy, and then writes new values straig
 its buffer held).
 """
 
-import struct
 from typing import Callable, Optional
 
 from geometry_msgs.msg import PointStamped, PoseArray, TwistStamped, Vector3Stamped
@@ -19,20 +18,9 @@ import numpy as np
 from rclpy.serialization import deserialize_message, serialize_message
 from std_msgs.msg import Float64MultiArray
 
-CDR_LITTLE_ENDIAN = b'\x00\x01\x00\x00'
-"""Encapsulation header of a plain little-endian CDR payload; alignment counts after it."""
-STAMP_OFFSET = len(CDR_LITTLE_ENDIAN)
-"""A std_msgs/Header, and so its stamp, starts the payload of every stamped message."""
-STAMP = struct.Struct('<iI')
-"""builtin_interfaces/Time: int32 sec, uint32 nanosec."""
-STAMP_BYTES = slice(STAMP_OFFSET, STAMP_OFFSET + STAMP.size)
-"""Where a stamped message's stamp lies in its bytes: write STAMP.pack(sec, nanosec) there."""
-UINT32 = struct.Struct('<I')
+from wbk_ros.wire.cdr import CDR_LITTLE_ENDIAN, LayoutError, padding, STAMP, UINT32
+
 MARKER_STAMP = (0x1A2B3C4D, 0x05060708)
-
-
-class LayoutError(RuntimeError):
-    """The bytes laid out for a message do not deserialize to that message."""
 
 
 class CdrWriter:
@@ -42,7 +30,7 @@ class CdrWriter:
         self.data = bytearray(CDR_LITTLE_ENDIAN)
 
     def _align(self, size: int) -> None:
-        self.data += bytes(-(len(self.data) - STAMP_OFFSET) % size)
+        self.data += bytes(padding(len(self.data), size))
 
     def uint32(self, value: int) -> None:
         """Append an unsigned 32-bit integer."""

@@ -2,15 +2,16 @@
 # SPDX-License-Identifier: Apache-2.0
 """The demo motion source: the demo humanoid's description, joint states and odometry."""
 
+from builtin_interfaces.msg import Time
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
 from wbk_ros.core import RobotModel
-from wbk_ros.node import LATCHED_QOS
+from wbk_ros.demo.gait import GaitSample, SteppingGait
+from wbk_ros.node.qos import LATCHED_QOS
 from wbk_ros.resources import config_file
-from wbk_ros.stepping_gait import SteppingGait
 
 DEMO_URDF = 'demo_humanoid.urdf'
 
@@ -37,20 +38,22 @@ class DemoSource(Node):
         """Publish the state at the current time since start."""
         now = self.get_clock().now()
         sample = self.gait.sample((now.nanoseconds - self.start_ns) * 1e-9)
-        stamp = now.to_msg()
-        odom = self.msg_odom
-        odom.header.stamp = stamp
-        pose, twist = odom.pose.pose, odom.twist.twist
-        x, y, z, qx, qy, qz, qw = sample.base_pose.tolist()
-        pose.position.x, pose.position.y, pose.position.z = x, y, z
-        pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w = \
-            qx, qy, qz, qw
-        vx, vy, vz, wx, wy, wz = sample.base_twist.tolist()
-        twist.linear.x, twist.linear.y, twist.linear.z = vx, vy, vz
-        twist.angular.x, twist.angular.y, twist.angular.z = wx, wy, wz
-        self.pub_odom.publish(odom)
-        joints = self.msg_joints
-        joints.header.stamp = stamp
-        joints.position = sample.joint_positions.tolist()
-        joints.velocity = sample.joint_velocities.tolist()
-        self.pub_joints.publish(joints)
+        fill_messages(sample, now.to_msg(), self.msg_odom, self.msg_joints)
+        self.pub_odom.publish(self.msg_odom)
+        self.pub_joints.publish(self.msg_joints)
+
+
+def fill_messages(sample: GaitSample, stamp: Time, odom: Odometry, joints: JointState) -> None:
+    """Write one instant of the gait into its Odometry and JointState, both stamped `stamp`."""
+    odom.header.stamp = stamp
+    pose, twist = odom.pose.pose, odom.twist.twist
+    x, y, z, qx, qy, qz, qw = sample.base_pose.tolist()
+    pose.position.x, pose.position.y, pose.position.z = x, y, z
+    pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w = \
+        qx, qy, qz, qw
+    vx, vy, vz, wx, wy, wz = sample.base_twist.tolist()
+    twist.linear.x, twist.linear.y, twist.linear.z = vx, vy, vz
+    twist.angular.x, twist.angular.y, twist.angular.z = wx, wy, wz
+    joints.header.stamp = stamp
+    joints.position = sample.joint_positions.tolist()
+    joints.velocity = sample.joint_velocities.tolist()

@@ -4,6 +4,7 @@
 
 import argparse
 import os
+from pathlib import Path
 import signal
 import subprocess
 import sys
@@ -12,9 +13,9 @@ import time
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 
-from wbk_ros.demo_source import DemoSource
+from wbk_ros.demo.source import DemoSource
+from wbk_ros.demo.status import StatusMonitor
 from wbk_ros.resources import config_file
-from wbk_ros.status_monitor import StatusMonitor
 
 
 def parse_args(argv: list) -> argparse.Namespace:
@@ -24,12 +25,15 @@ def parse_args(argv: list) -> argparse.Namespace:
     parser.add_argument('--with-node', action='store_true',
                         help='also start wbk_node on the demo robot, in its own process')
     parser.add_argument('--no-status', action='store_true', help='print no live status line')
+    parser.add_argument('--record', type=Path, metavar='BAG',
+                        help='write the motion as a rosbag2 bag (--duration s, default 10) '
+                             'instead of publishing it')
     return parser.parse_args(argv)
 
 
 def start_node() -> subprocess.Popen:
     """wbk_node in its own process, configured by config/demo.yaml."""
-    return subprocess.Popen([sys.executable, '-m', 'wbk_ros.node_main', '--ros-args',
+    return subprocess.Popen([sys.executable, '-m', 'wbk_ros.node.main', '--ros-args',
                              '--params-file', str(config_file('demo.yaml'))], env=os.environ)
 
 
@@ -46,6 +50,11 @@ def main(args: list = None) -> int:
     """Publish the demo motion until Ctrl-C or --duration."""
     argv = sys.argv if args is None else args
     options = parse_args(rclpy.utilities.remove_ros_args(argv)[1:])
+    if options.record is not None:
+        from wbk_ros.demo.record import record
+        count = record(options.record, options.duration or 10.0, options.rate)
+        print(f'wrote {count} joint states of the demo motion to {options.record}')
+        return 0
     node_process = start_node() if options.with_node else None
     rclpy.init(args=argv)
     executor = SingleThreadedExecutor()

@@ -1,0 +1,208 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""wbk_bag: the node's bytes for the same inputs, damaged bags, refusals, report and CSV."""
+import csv
+from pathlib import Path
+import sqlite3
+import struct
+import subprocess
+import sys
+
+from bag_files import motion, read_bag, write_bag
+from conftest import robot_urdf, SOLO12, TALOS
+import numpy as np
+import pytest
+from rclpy.qos import QoSProfile
+from ros_harness import Harness, LATCHED
+from wbk_ros.bag.main import main as wbk_bag
+from wbk_ros.bag.report import DPI, PANEL_INCHES
+from wbk_ros.core import RobotModel
+from wbk_ros.pipeline import outputs
+
+ROBOTS = {'talos': (TALOS, ['left_sole_link', 'right_sole_link']),
+          'solo12': (SOLO12, ['FL_FOOT', 'FR_FOOT', 'HL_FOOT', 'HR_FOOT'])}
+UPDATES = 120
+PARAMS = """/**:
+  ros__parameters:
+    contact_frames: {contacts}
+    contact_model: surface
+"""
+
+
+def output_types(contacts) -> dict:
+    """Map the node's output topics to their message types."""
+    types = {f'/wbk/{output.topic[2:]}': output.msg_type for output in outputs.FIXED_OUTPUTS}
+    types.update({f'/wbk/contacts/{c}/twist': outputs.contact_twist(c).msg_type
+                  for c in contacts})
+    return types
+
+
+def node_outputs(urdf: Path, contacts, messages, parameters: dict) -> dict:
+    """Feed the messages to wbk_node in process, in order; return {topic: [bytes, ...]}."""
+    h = Harness({'urdf_path': str(urdf), 'contact_frames': contacts, **parameters})
+    try:
+        received = {}
+        for topic, msg_type in output_types(contacts).items():
+            received[topic] = []
+            qos = LATCHED if topic.endswith('link_names') else QoSProfile(depth=10000)
+            h.tester.create_subscription(msg_type, topic, received[topic].append, qos, raw=True)
+        assert h.connected()
+        publishers = {'/odom': h.pub_odom, '/joint_states': h.pub_joints}
+        meters = {'/odom': h.node.health.odometry, '/joint_states': h.node.health.joint_states}
+        for _, topic, data in messages:
+            before = meters[topic].total
+            publishers[topic].publish(data)
+            assert h.spin_until(lambda: meters[topic].total > before)
+        expected = sum(topic == '/joint_states' for _, topic, _ in messages)
+        assert h.spin_until(lambda: len(received['/wbk/link_poses']) >= expected, timeout=10)
+        h.spin_for(0.2)
+        return received
+    finally:
+        h.close()
+
+
+@pytest.mark.parametrize('storage', ['mcap', 'sqlite3'])
+@pytest.mark.parametrize('robot', ['talos', 'solo12'])
+def test_every_output_is_the_bytes_the_node_publishes(tmp_path, robot, storage):
+    path, contacts = ROBOTS[robot]
+    model = RobotModel.from_file(robot_urdf(path))
+    messages = motion(model, UPDATES, seed=len(robot))
+    bag = write_bag(tmp_path / 'in', messages, storage, urdf=robot_urdf(path).read_text())
+    params = tmp_path / 'wbk.yaml'
+    params.write_text(PARAMS.format(contacts='[' + ', '.join(contacts) + ']'))
+    code = wbk_bag([str(bag), '-o', str(tmp_path / 'out'), '--params-file', str(params),
+                    '-p', 'reference_frame:=LOCAL', '-p', 'publish_jacobians:=true',
+                    '--storage', storage, '--quiet'])
+    assert code == 0
+    out = read_bag(tmp_path / 'out')
+    expected = node_outputs(robot_urdf(path), contacts, messages, {
+        'contact_model': 'surface', 'reference_frame': 'LOCAL', 'publish_jacobians': True})
+    joint_log_times = [log_ns for log_ns, topic, _ in messages if topic == '/joint_states']
+    for topic in output_types(contacts):
+        assert [data for _, data in out[topic]] == expected[topic], topic
+        if not topic.endswith('link_names'):
+            assert [log_ns for log_ns, _ in out[topic]] == joint_log_times, topic
+    for topic in ('/joint_states', '/odom', '/robot_description'):
+        copied = [(log_ns, data) for log_ns, t, data in messages if t == topic]
+        assert topic in out and (topic == '/robot_description' or out[topic] == copied)
+
+
+def talos_bag(tmp_path: Path, storage: str = 'mcap', count: int = 400, urdf: bool = True):
+    model = RobotModel.from_file(robot_urdf(TALOS))
+    return write_bag(tmp_path / f'in_{storage}', motion(model, count), storage,
+                     urdf=robot_urdf(TALOS).read_text() if urdf else '')
+
+
+def run(*args: str) -> int:
+    return wbk_bag([*map(str, args), '--quiet'])
+
+
+def test_no_copy_inputs_leaves_them_out(tmp_path):
+    bag = talos_bag(tmp_path, count=20)
+    assert run(bag, '-o', tmp_path / 'out', '--no-copy-inputs') == 0
+    topics = read_bag(tmp_path / 'out')
+    assert '/joint_states' not in topics and len(topics['/wbk/link_poses']) == 20
+
+
+def test_truncated_mcap_exits_2_with_a_valid_partial_output(tmp_path, capsys):
+    bag = talos_bag(tmp_path, count=2000)  # several 1 MiB chunks: a cut loses the last one
+    assert run(bag, '-o', tmp_path / 'full') == 0
+    full = read_bag(tmp_path / 'full')['/wbk/link_poses']
+    mcap = next(bag.glob('*.mcap'))
+    data = mcap.read_bytes()
+    cut = tmp_path / 'cut.mcap'
+    cut.write_bytes(data[:len(data) * 6 // 10])
+    assert run(cut, '-o', tmp_path / 'partial') == 2
+    line = capsys.readouterr().err.strip()
+    assert line.startswith('wbk_bag: stopped at cut.mcap after ') and '\n' not in line
+    partial = read_bag(tmp_path / 'partial')['/wbk/link_poses']
+    assert 0 < len(partial) < len(full)
+    assert partial == full[:len(partial)]
+
+
+def test_sqlite_bag_with_a_corrupted_row_exits_2_correct_up_to_it(tmp_path, capsys):
+    bag = talos_bag(tmp_path, 'sqlite3', count=100)
+    assert run(bag, '-o', tmp_path / 'full') == 0
+    full = read_bag(tmp_path / 'full')['/wbk/link_poses']
+    database = next(bag.glob('*.db3'))
+    with sqlite3.connect(database) as connection:
+        rows = connection.execute(
+            'SELECT m.id FROM messages m JOIN topics t ON m.topic_id = t.id '
+            "WHERE t.name = '/joint_states' ORDER BY m.timestamp").fetchall()
+        connection.execute("UPDATE messages SET data = X'000100' WHERE id = ?", rows[60])
+    assert run(bag, '-o', tmp_path / 'partial') == 2
+    assert 'not whole CDR' in capsys.readouterr().err
+    partial = read_bag(tmp_path / 'partial')['/wbk/link_poses']
+    assert partial == full[:60]
+
+
+def test_refusals_exit_1_in_one_line(tmp_path, capsys):
+    bag = talos_bag(tmp_path, count=10)
+    cases = [
+        ((bag, '-o', tmp_path / 'a', '--joint-states', '/nope'),
+         'the bag has no joint_states topic "/nope"; it has: /joint_states '
+         '(sensor_msgs/msg/JointState), /odom (nav_msgs/msg/Odometry), /robot_description'),
+        ((talos_bag(tmp_path / 'b', count=10, urdf=False), '-o', tmp_path / 'b_out'),
+         'no URDF: give --urdf'),
+        ((bag, '-o', tmp_path / 'c', '--odom', '/joint_states'),
+         'topic "/joint_states" holds sensor_msgs/msg/JointState, which wbk_bag cannot read as '
+         'odom'),
+        ((bag, '-o', tmp_path / 'd', '-p', 'publish_rate:=fast'),
+         'parameter "publish_rate" must be a double, got str'),
+        ((bag, '-o', tmp_path / 'e', '-p', 'contact_frames:=[nope]'),
+         'parameter "contact_frames": contact frame "nope" not found'),
+    ]
+    for args, words in cases:
+        assert run(*args) == 1, words
+        err = capsys.readouterr().err.strip()
+        assert words in err and '\n' not in err, err
+    (tmp_path / 'exists').mkdir()
+    assert run(bag, '-o', tmp_path / 'exists') == 1
+    assert 'exists; pass --overwrite' in capsys.readouterr().err
+    assert run(bag, '-o', tmp_path / 'exists', '--overwrite') == 0
+
+
+def png_size(path: Path) -> tuple:
+    header = path.read_bytes()[:24]
+    assert header[:8] == b'\x89PNG\r\n\x1a\n'
+    return struct.unpack('>II', header[16:24])
+
+
+def test_report_png_has_a_panel_per_contact_and_csv_holds_the_bag_numbers(tmp_path, capsys):
+    bag = talos_bag(tmp_path, count=200)
+    contacts = ['left_sole_link', 'right_sole_link']
+    assert wbk_bag([str(bag), '-o', str(tmp_path / 'out'), '-p',
+                    'contact_frames:=[left_sole_link, right_sole_link]', '-p',
+                    'slip_threshold:=0.2', '--report', str(tmp_path / 'r.png'),
+                    '--csv', str(tmp_path / 'r.csv')]) == 0
+    width, height = png_size(tmp_path / 'r.png')
+    panels = len(contacts) + 2
+    assert (width, height) == (PANEL_INCHES[0] * DPI, round(PANEL_INCHES[1] * panels * DPI))
+    summary = capsys.readouterr().out.splitlines()
+    assert [line.split(':')[0] for line in summary] == contacts
+    out = read_bag(tmp_path / 'out')
+    with open(tmp_path / 'r.csv') as stream:
+        rows = list(csv.DictReader(stream))
+    assert len(rows) == len(out['/wbk/contact_residual']) == 200
+    for row, (log_ns, residual), (_, com) in zip(rows, out['/wbk/contact_residual'],
+                                                 out['/wbk/com']):
+        values = np.frombuffer(residual[-8 * 6:], dtype='<f8')
+        assert int(row['log_time_ns']) == log_ns
+        assert [float(row[f'{c}.{a}']) for c in contacts for a in ('vx', 'vy', 'vz')] == \
+            values.tolist()
+        assert [float(row[f'com.{a}']) for a in 'xyz'] == np.frombuffer(
+            com[-24:], dtype='<f8').tolist()
+    norms = np.linalg.norm(np.array([[float(row[f'{c}.{a}']) for a in ('vx', 'vy', 'vz')]
+                                     for row in rows for c in contacts]), axis=1)
+    assert summary[0].endswith('slip events') or 'slip events:' in summary[0]
+    assert f'worst stance slip {norms.reshape(-1, 2)[:, 0].max():.3g} m/s' in summary[0]
+
+
+def test_help_documents_every_option():
+    result = subprocess.run([str(Path(sys.executable).parent / 'wbk_bag'), '--help'],
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0
+    for option in ('-o', '--params-file', '-p', '--urdf', '--joint-states', '--odom',
+                   '--storage', '--report', '--csv', '--no-copy-inputs', '--overwrite',
+                   '--quiet', '--namespace'):
+        assert f' {option}' in result.stdout, option

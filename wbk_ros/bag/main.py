@@ -1,0 +1,78 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+wbk_bag: run wbk_node's pipeline over a recorded bag, faster than real time, without ROS.
+
+Every joint state produces the bytes the node would publish for it, written at its log time
+under the node's topic names. Exit codes: 0 done; 1 refused before processing (options,
+parameters, model, topics, existing output); 2 the bag is damaged: processed up to the damage,
+and the output written up to there is a valid bag.
+"""
+
+import argparse
+import logging
+from pathlib import Path
+import sys
+from typing import Optional
+
+from wbk_ros.bag.run import BagRun, Refused
+
+EXIT_REFUSED, EXIT_DAMAGED = 1, 2
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:
+        self.print_usage(sys.stderr)
+        self.exit(EXIT_REFUSED, f'{self.prog}: {message}\n')
+
+
+def parse_args(argv: list) -> argparse.Namespace:
+    parser = _Parser(prog='wbk_bag', description=__doc__.split('\n\n')[0].strip())
+    parser.add_argument('input', type=Path, help='rosbag2 directory, or a single .mcap file')
+    parser.add_argument('-o', '--output', type=Path, required=True,
+                        help='output rosbag2 directory (refused if it exists, see --overwrite)')
+    parser.add_argument('--params-file', type=Path, action='append', default=[],
+                        help='ROS params file (entries /**, wbk or /<namespace>/wbk)')
+    parser.add_argument('-p', dest='assignments', action='append', default=[],
+                        metavar='NAME:=VALUE', help="a node parameter, as ros2's -p takes it")
+    parser.add_argument('--urdf', type=Path, help='URDF file (sets urdf_path)')
+    parser.add_argument('--joint-states', help='JointState topic (default <ns>/joint_states)')
+    parser.add_argument('--odom', help='Odometry topic (default <ns>/odom)')
+    parser.add_argument('--namespace', default='',
+                        help='the node namespace: outputs under <ns>/wbk/..., inputs in <ns>')
+    parser.add_argument('--storage', choices=('mcap', 'sqlite3'), default='mcap',
+                        help='output storage (default mcap)')
+    parser.add_argument('--no-copy-inputs', action='store_true',
+                        help='leave the input messages out of the output')
+    parser.add_argument('--overwrite', action='store_true', help='replace an existing OUTPUT')
+    parser.add_argument('--report', type=Path, metavar='FILE.png',
+                        help='plot per contact |J_c v|, CoM height and velocity')
+    parser.add_argument('--csv', type=Path, help='write the per-update numbers the plot shows')
+    parser.add_argument('--quiet', action='store_true', help='no progress bar, no summary')
+    return parser.parse_args(argv)
+
+
+def main(args: Optional[list] = None) -> int:
+    """Run the pipeline over the bag; one line on stderr for a refusal or damage."""
+    options = parse_args(sys.argv[1:] if args is None else args)
+    logging.basicConfig(format='[%(levelname)s] [wbk_bag]: %(message)s', level=logging.WARNING)
+    try:
+        run = BagRun.prepare(options)
+    except Refused as error:
+        print(f'wbk_bag: {error}', file=sys.stderr)
+        return EXIT_REFUSED
+    try:
+        damage = run.process()
+    except Refused as error:
+        run.finish()
+        print(f'wbk_bag: {error}', file=sys.stderr)
+        return EXIT_REFUSED
+    run.finish()
+    if damage is not None:
+        print(f'wbk_bag: stopped at {damage}; output written up to there', file=sys.stderr)
+        return EXIT_DAMAGED
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

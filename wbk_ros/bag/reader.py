@@ -1,0 +1,222 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Recorded messages in log-time order from a rosbag2 bag (MCAP or sqlite3) or one .mcap file.
+
+MCAP is read with the `mcap` library's stream reader, record by record: a recording cut short
+by a crash has no summary (which `rosbags` needs to open it), and its records are still read up
+to the cut. sqlite3 bags are read with `rosbags`. Either way, what cannot be read ends the
+stream with BagDamage saying where, after every message before it.
+"""
+
+from dataclasses import dataclass
+import heapq
+from pathlib import Path
+import re
+import struct
+from typing import Iterator, NamedTuple
+
+from mcap.exceptions import McapError
+from mcap.reader import make_reader
+from mcap.records import Channel, Message, Schema
+from mcap.stream_reader import StreamReader
+
+REORDER_WINDOW = 256
+"""Messages held to put a file's slightly out-of-order log times in order."""
+
+
+class Record(NamedTuple):
+    """One recorded message: topic, type, log time [ns] and its CDR bytes."""
+
+    topic: str
+    msgtype: str
+    log_ns: int
+    data: bytes
+
+
+class BagError(Exception):
+    """The input cannot be read at all (not a bag, unknown storage)."""
+
+
+@dataclass
+class BagDamage(Exception):
+    """The bag cannot be read past a point; every message before it was delivered."""
+
+    where: str
+    reason: str
+
+    def __str__(self) -> str:
+        return f'{self.where}: {self.reason}'
+
+
+def open_bag(path: Path) -> 'McapBag | SqliteBag':
+    """Open a rosbag2 directory or a single .mcap file."""
+    if path.is_file() and path.suffix == '.mcap':
+        return McapBag([path])
+    if not path.is_dir():
+        raise BagError(f'{path} is neither a rosbag2 directory nor a .mcap file')
+    mcaps, sqlites = _split_files(path, '.mcap'), _split_files(path, '.db3')
+    if mcaps:
+        return McapBag(mcaps)
+    if sqlites:
+        return SqliteBag(path)
+    raise BagError(f'{path} holds no .mcap or .db3 file')
+
+
+def _split_files(path: Path, suffix: str) -> list:
+    """Return a bag's files of one storage in split order (name_0, name_1, ..., name_10)."""
+    def index(file: Path) -> tuple:
+        found = re.search(r'_(\d+)$', file.stem)
+        return (int(found.group(1)) if found else -1, file.name)
+    return sorted(path.glob(f'*{suffix}'), key=index)
+
+
+class McapBag:
+    """Messages of MCAP files, streamed record by record."""
+
+    storage = 'mcap'
+
+    def __init__(self, files: list):
+        self.files = files
+
+    def topics(self) -> dict:
+        """Topic -> message type of every channel, as far as the files can be read."""
+        topics, schemas = {}, {}
+        for file in self.files:
+            summary = _summary(file)
+            if summary is not None:
+                topics.update({channel.topic: summary.schemas[channel.schema_id].name
+                               if channel.schema_id in summary.schemas else ''
+                               for channel in summary.channels.values()})
+                continue
+            for record in _safe_records(file):
+                if isinstance(record, Schema):
+                    schemas[record.id] = record.name
+                elif isinstance(record, Channel):
+                    topics[record.topic] = schemas.get(record.schema_id, '')
+        return topics
+
+    def message_count(self, topics: set) -> tuple:
+        """(messages of `topics`, seconds of log time) from the summaries; (None, 0) if cut."""
+        count, start, end = 0, None, None
+        for file in self.files:
+            summary = _summary(file)
+            if summary is None or summary.statistics is None:
+                return None, 0.0
+            statistics = summary.statistics
+            count += sum(n for channel_id, n in statistics.channel_message_counts.items()
+                         if summary.channels[channel_id].topic in topics)
+            start = min(start or statistics.message_start_time, statistics.message_start_time)
+            end = max(end or 0, statistics.message_end_time)
+        return count, ((end - start) * 1e-9 if start is not None else 0.0)
+
+    def records(self, topics: set) -> Iterator[Record]:
+        """Messages of `topics` in log-time order; BagDamage where a file cannot be read on."""
+        for file in self.files:
+            yield from _in_order(self._file_records(file, topics))
+
+    def _file_records(self, file: Path, topics: set) -> Iterator[Record]:
+        schemas, channels, count = {}, {}, 0
+        with open(file, 'rb') as stream:
+            records = StreamReader(stream, validate_crcs=True).records
+            while True:
+                try:
+                    record = next(records, None)
+                except (McapError, ValueError, EOFError, OSError) as error:
+                    raise BagDamage(f'{file.name} after {count} messages (byte {stream.tell()})',
+                                    _mcap_reason(error)) from None
+                if record is None:
+                    return
+                if isinstance(record, Message):
+                    channel = channels.get(record.channel_id)
+                    count += 1
+                    if channel is not None and channel[0] in topics:
+                        yield Record(channel[0], channel[1], record.log_time, record.data)
+                elif isinstance(record, Schema):
+                    schemas[record.id] = record.name
+                elif isinstance(record, Channel):
+                    channels[record.id] = (record.topic, schemas.get(record.schema_id, ''))
+
+
+def _summary(file: Path):
+    """Return the file's MCAP summary (channels, schemas); None when it has none (cut short)."""
+    with open(file, 'rb') as stream:
+        try:
+            return make_reader(stream).get_summary()
+        except (McapError, ValueError, EOFError, OSError, struct.error):
+            return None
+
+
+def _safe_records(file: Path) -> Iterator:
+    with open(file, 'rb') as stream:
+        try:
+            yield from StreamReader(stream).records
+        except (McapError, ValueError, EOFError, OSError):
+            return
+
+
+def _mcap_reason(error: Exception) -> str:
+    text = str(error) or type(error).__name__
+    if isinstance(error, EOFError) or 'EndOfFile' in type(error).__name__:
+        return 'the file ends inside a record (a recording cut short)'
+    return text
+
+
+def _in_order(records: Iterator[Record]) -> Iterator[Record]:
+    """Yield records in log-time order, within a window of REORDER_WINDOW (file order on ties)."""
+    heap: list = []
+    try:
+        for sequence, record in enumerate(records):
+            heapq.heappush(heap, (record.log_ns, sequence, record))
+            if len(heap) > REORDER_WINDOW:
+                yield heapq.heappop(heap)[2]
+    except BagDamage:
+        while heap:
+            yield heapq.heappop(heap)[2]
+        raise
+    while heap:
+        yield heapq.heappop(heap)[2]
+
+
+class SqliteBag:
+    """Messages of a sqlite3 rosbag2 bag, read with rosbags in log-time order."""
+
+    storage = 'sqlite3'
+
+    def __init__(self, path: Path):
+        from rosbags.rosbag2 import Reader
+        from rosbags.rosbag2.errors import ReaderError
+        self._path = path
+        try:
+            self._reader = Reader(path)
+            self._reader.open()
+        except (ReaderError, OSError) as error:
+            raise BagError(f'{path}: {error}') from None
+
+    def topics(self) -> dict:
+        return {connection.topic: connection.msgtype for connection in self._reader.connections}
+
+    def message_count(self, topics: set) -> tuple:
+        """(messages of `topics`, seconds of log time) from the bag's metadata."""
+        count = sum(c.msgcount for c in self._reader.connections if c.topic in topics)
+        return count, self._reader.duration * 1e-9
+
+    def records(self, topics: set) -> Iterator[Record]:
+        """Messages of `topics` in log-time order; BagDamage where a row cannot be read."""
+        connections = [c for c in self._reader.connections if c.topic in topics]
+        count = 0
+        messages = self._reader.messages(connections=connections)
+        while True:
+            try:
+                item = next(messages, None)
+            except Exception as error:  # noqa: B902 - sqlite3 and rosbags errors alike
+                raise BagDamage(f'{self._path.name} after {count} messages',
+                                f'{type(error).__name__}: {error}') from None
+            if item is None:
+                return
+            connection, log_ns, data = item
+            count += 1
+            yield Record(connection.topic, connection.msgtype, log_ns, bytes(data))
+
+    def close(self) -> None:
+        self._reader.close()

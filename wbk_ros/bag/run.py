@@ -1,0 +1,217 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""One wbk_bag run: the bag opened, the pipeline set up as the node sets it up, then driven."""
+
+import argparse
+import logging
+from pathlib import Path
+import shutil
+import sys
+from typing import Optional
+
+from rclpy.serialization import deserialize_message
+from rosbags.rosbag2 import StoragePlugin, Writer
+from std_msgs.msg import String
+
+from wbk_ros.bag import parameters, report
+from wbk_ros.bag.reader import BagDamage, BagError, open_bag, Record
+from wbk_ros.bag.sink import BagSink, resolve
+from wbk_ros.core import ConfigError, FrameError, ModelError, RobotModel
+from wbk_ros.pipeline.config import Config, config_from_values
+from wbk_ros.pipeline.logs import ThrottledLog
+from wbk_ros.pipeline.processor import InputProcessor
+
+STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
+INPUT_TYPES = {'joint_states': 'sensor_msgs/msg/JointState', 'odom': 'nav_msgs/msg/Odometry',
+               'robot_description': 'std_msgs/msg/String'}
+PROGRESS_MIN_SECONDS = 5.0
+"""Bags shorter than this [s of log time] get no progress bar."""
+
+
+class Refused(Exception):
+    """The run cannot start; the text says why in one line."""
+
+
+class BagRun:
+    """Reads the bag in log-time order into an InputProcessor whose Sink is a bag writer."""
+
+    def __init__(self, options: argparse.Namespace, config: Config, bag, topics: dict):
+        self.options = options
+        self.bag = bag
+        self.topics = topics
+        """Role (joint_states, odom, robot_description) -> topic read for it."""
+        self.writer = Writer(output_path(options), version=Writer.VERSION_LATEST,
+                             storage_plugin=STORAGES[options.storage])
+        self.writer.open()
+        self.sink = BagSink(self.writer, options.namespace)
+        self.processor = InputProcessor(config, self.sink, lambda: self.sink.log_ns,
+                                        ThrottledLog(logging.getLogger('wbk_bag')))
+        self._next_tick: Optional[int] = None
+        """Log time of the next publish_rate tick."""
+        self.record = (report.RunRecord(config.contact_frames, config.slip_threshold)
+                       if options.report or options.csv else None)
+
+    @classmethod
+    def prepare(cls, options: argparse.Namespace) -> 'BagRun':
+        """Check options, parameters, bag topics and model before anything is written."""
+        config = _config(options)
+        try:
+            bag = open_bag(options.input)
+        except BagError as error:
+            raise Refused(str(error)) from None
+        available = bag.topics()
+        topics = _input_topics(options, config, available)
+        model = _model(config, topics, available)
+        run = cls(options, config, bag, topics)
+        if model is not None:
+            try:
+                run.processor.use_model(model)
+            except FrameError as error:
+                run.writer.close()
+                raise Refused(str(error)) from None
+        return run
+
+    def process(self) -> Optional[BagDamage]:
+        """Feed every input record to the pipeline; the damage that stopped it, if any."""
+        handlers = {self.topics['joint_states']: self._joint_state,
+                    self.topics['odom']: self._odometry,
+                    self.topics['robot_description']: self._description}
+        progress = self._progress()
+        try:
+            for record in self.bag.records(set(handlers)):
+                self._tick_rate(record.log_ns)
+                self.sink.at(record.log_ns)
+                if not self.options.no_copy_inputs:
+                    self.writer.write(self.sink.connection(record.topic, record.msgtype),
+                                      record.log_ns, record.data)
+                malformed = self.processor.health.rejected['malformed']
+                handlers[record.topic](record)
+                if self.processor.health.rejected['malformed'] > malformed:
+                    raise BagDamage(f'{record.topic} at log time {record.log_ns}',
+                                    'a message that is not whole CDR of its type')
+                if progress is not None:
+                    progress.update(1)
+        except BagDamage as damage:
+            return damage
+        finally:
+            if progress is not None:
+                progress.close()
+        return None
+
+    def _joint_state(self, record: Record) -> None:
+        updates = self.processor.compute.total_count
+        self.processor.on_joint_state(record.data, record.log_ns)
+        if self.record is not None and self.processor.compute.total_count > updates:
+            self._keep(record.log_ns)
+
+    def _odometry(self, record: Record) -> None:
+        self.processor.on_odometry(record.data, record.log_ns)
+
+    def _description(self, record: Record) -> None:
+        if self.processor.config.robot_description or self.processor.config.urdf_path:
+            return
+        try:
+            xml = deserialize_message(record.data, String).data
+        except Exception as error:  # noqa: B902 - rclpy raises several types for bad bytes
+            raise BagDamage(f'{record.topic} at log time {record.log_ns}', str(error)) from None
+        self.processor.on_description(xml)
+        if self.processor.model is not None and self.processor.encoder is None:
+            raise Refused(f'the robot_description at log time {record.log_ns} does not fit the '
+                          f'parameters: {self.processor.model_problem}')
+
+    def _tick_rate(self, log_ns: int) -> None:
+        """Rate gating in log time: every 1 / publish_rate s since the first record."""
+        rate = self.processor.config.publish_rate
+        if rate <= 0:
+            return
+        period = int(round(1e9 / rate))
+        if self._next_tick is None:
+            self._next_tick = log_ns + period
+        while log_ns >= self._next_tick:
+            self.sink.at(self._next_tick)
+            self.processor.on_rate_tick(self._next_tick)
+            self._next_tick += period
+
+    def _keep(self, log_ns: int) -> None:
+        encoder = self.processor.encoder
+        if encoder is not None and encoder.has_residual:
+            self.record.add(log_ns, encoder.residual.values, encoder.com_values,
+                            encoder.com_velocity_values)
+
+    def _progress(self):
+        total, seconds = self.bag.message_count(set(self.topics.values()))
+        if self.options.quiet or not sys.stderr.isatty() or seconds < PROGRESS_MIN_SECONDS:
+            return None
+        from tqdm import tqdm
+        return tqdm(total=total, unit='msg', desc='wbk_bag', file=sys.stderr)
+
+    def finish(self) -> None:
+        """Close the output (a valid bag in any case), then write the report and summary."""
+        self.writer.close()
+        if self.record is None:
+            return
+        if self.options.csv:
+            report.write_csv(self.record, self.options.csv)
+        if self.options.report:
+            report.write_png(self.record, self.options.report)
+        if not self.options.quiet:
+            for line in report.summary_lines(self.record):
+                print(line)
+
+
+def output_path(options: argparse.Namespace) -> Path:
+    """Return the output directory, cleared when --overwrite allows it."""
+    output = options.output
+    if output.exists():
+        if not options.overwrite:
+            raise Refused(f'output {output} exists; pass --overwrite to replace it')
+        shutil.rmtree(output) if output.is_dir() else output.unlink()
+    return output
+
+
+def _config(options: argparse.Namespace) -> Config:
+    """Read the node's parameters from params files, then -p, then --urdf."""
+    values = {}
+    try:
+        for path in options.params_file:
+            values.update(parameters.from_params_file(path, options.namespace))
+        values.update(parameters.from_assignments(options.assignments))
+        if options.urdf is not None:
+            values['urdf_path'] = str(options.urdf)
+        return config_from_values(values)
+    except ConfigError as error:
+        raise Refused(str(error)) from None
+
+
+def _input_topics(options: argparse.Namespace, config: Config, available: dict) -> dict:
+    """Return the topics read for each input, checked against what the bag has."""
+    topics = {'joint_states': options.joint_states or resolve('joint_states', options.namespace,
+                                                              'wbk'),
+              'odom': options.odom or resolve('odom', options.namespace, 'wbk'),
+              'robot_description': resolve('robot_description', options.namespace, 'wbk')}
+    listing = ', '.join(f'{topic} ({kind})' for topic, kind in sorted(available.items()))
+    needed = ['joint_states'] + (['odom'] if config.floating_base else [])
+    for role in needed:
+        if topics[role] not in available:
+            raise Refused(f'the bag has no {role} topic "{topics[role]}"; it has: '
+                          f'{listing or "no topics"}')
+    for role, topic in topics.items():
+        if topic in available and available[topic] != INPUT_TYPES[role]:
+            raise Refused(f'topic "{topic}" holds {available[topic]}, which wbk_bag cannot read '
+                          f'as {role} ({INPUT_TYPES[role]})')
+    return topics
+
+
+def _model(config: Config, topics: dict, available: dict) -> Optional[RobotModel]:
+    """Build the model the parameters give; None when the bag's robot_description will."""
+    try:
+        if config.robot_description:
+            return RobotModel.from_xml(config.robot_description, config.floating_base)
+        if config.urdf_path:
+            return RobotModel.from_file(config.urdf_path, config.floating_base)
+    except ModelError as error:
+        raise Refused(str(error)) from None
+    if topics['robot_description'] not in available:
+        raise Refused(f'no URDF: give --urdf, -p urdf_path:=FILE or -p robot_description:=XML, '
+                      f'or record {topics["robot_description"]} in the bag')
+    return None

@@ -1,0 +1,59 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""The bag tool's Sink: each output a connection of a rosbags writer, written at log time."""
+
+from rosbags.rosbag2 import Writer
+from rosbags.typesys import get_typestore, Stores
+
+from wbk_ros.pipeline.outputs import Output, Sender
+
+TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
+"""Message definitions written with each connection, so the bag opens anywhere."""
+
+
+def type_name(msg_type: type) -> str:
+    """Return the ROS name of a message class: `geometry_msgs/msg/PoseArray`."""
+    return f'{msg_type.__module__.split(".")[0]}/msg/{msg_type.__name__}'
+
+
+def resolve(topic: str, namespace: str, node_name: str) -> str:
+    """Resolve a node-relative topic as rclpy does: `~/x` in the node, `x` in its namespace."""
+    namespace = namespace.rstrip('/')
+    if topic.startswith('~/'):
+        return f'{namespace}/{node_name}/{topic[2:]}'
+    if topic.startswith('/'):
+        return topic
+    return f'{namespace}/{topic}'
+
+
+class BagSink:
+    """Writes every output of the pipeline into a bag, under the node's topic names."""
+
+    def __init__(self, writer: Writer, namespace: str = '', node_name: str = 'wbk'):
+        self._writer = writer
+        self._namespace, self._node_name = namespace, node_name
+        self._connections: dict = {}
+        self.log_ns = 0
+        """Log time of the message being processed; outputs are written at it."""
+
+    def connection(self, topic: str, msgtype: str):
+        """Return the writer's connection of a topic, added on first use."""
+        connection = self._connections.get(topic)
+        if connection is None:
+            connection = self._connections[topic] = self._writer.add_connection(
+                topic, msgtype, typestore=TYPESTORE)
+        return connection
+
+    def add(self, output: Output) -> Sender:
+        """Return the sender writing `output` at the current log time."""
+        connection = self.connection(resolve(output.topic, self._namespace, self._node_name),
+                                     type_name(output.msg_type))
+        write = self._writer.write
+        return lambda payload: write(connection, self.log_ns, payload)
+
+    def retire(self, output: Output) -> None:
+        """Keep the connection: a bag's topics stay listed once written."""
+
+    def at(self, log_ns: int) -> None:
+        """Write the sends that follow at `log_ns`."""
+        self.log_ns = log_ns

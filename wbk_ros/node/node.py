@@ -1,0 +1,180 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""WbkNode: subscribes raw bytes into the input processor; its outputs go to rclpy publishers."""
+
+import time
+from typing import Callable
+
+from nav_msgs.msg import Odometry
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.clock import Clock, ClockType
+from rclpy.event_handler import QoSRequestedIncompatibleQoSInfo, SubscriptionEventCallbacks
+from rclpy.node import Node
+from rclpy.qos import QoSPolicyKind
+from rclpy.serialization import serialize_message
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+
+from wbk_ros.core import ConfigError, FrameError, ModelError, RobotModel
+from wbk_ros.node import parameters
+from wbk_ros.node.publisher_sink import PublisherSink
+from wbk_ros.node.qos import INPUT_QOS, INPUT_QOS_OVERRIDES, LATCHED_QOS
+from wbk_ros.pipeline import outputs
+from wbk_ros.pipeline.config import config_from_values, FRAME_PARAMETERS
+from wbk_ros.pipeline.diagnostics import diagnostics_message, take_snapshot
+from wbk_ros.pipeline.processor import check_frames, guarded, InputProcessor
+
+DIAGNOSTICS_PERIOD = 1.0
+
+
+class WbkNode(Node):
+    """Subscribes to joint states, odometry and the robot description; publishes kinematics."""
+
+    def __init__(self, message_info: bool = False, **kwargs):
+        """
+        Create the node; `message_info` takes each joint state's sequence number to count losses.
+
+        rclpy 7.1's EventsExecutor cannot hand a raw subscription its message info (it fails
+        with "null argument to internal routine"); it also keeps up, so it needs none.
+        """
+        super().__init__('wbk', **kwargs)
+        self.log = self.get_logger()
+        self._accepted_model = None
+        """A description the parameter check built, applied after the change."""
+        config = parameters.declare(self)
+        self.sink = PublisherSink(self)
+        self.processor = InputProcessor(config, self.sink, self._now_ns, self.log)
+        self._send_diagnostics = self.sink.add(outputs.DIAGNOSTICS)
+        self._subscribe_input(Odometry, 'odom', self._on_odometry)
+        self._subscribe_input(JointState, 'joint_states', self._on_joint_state_with_info
+                              if message_info else self._on_joint_state)
+        self._load_model_at_start_up()
+        self.add_pre_set_parameters_callback(self._normalize_parameters)
+        self.add_on_set_parameters_callback(self._check_parameters)
+        self.add_post_set_parameters_callback(self._apply_parameters)
+        self.create_timer(DIAGNOSTICS_PERIOD, self._publish_diagnostics,
+                          clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.rate_timer = None
+        self._set_rate_timer()
+
+    @property
+    def config(self):
+        """Return the validated parameters in force."""
+        return self.processor.config
+
+    @property
+    def health(self):
+        """Counters of what arrived and what was refused."""
+        return self.processor.health
+
+    @property
+    def model(self):
+        """Return the robot model in use, None before one arrives."""
+        return self.processor.model
+
+    def _now_ns(self) -> int:
+        return self.get_clock().now().nanoseconds
+
+    def _subscribe_input(self, msg_type, topic: str, callback: Callable) -> None:
+        """Subscribe to raw CDR bytes, QoS overridable, reporting publishers it cannot take."""
+        events = SubscriptionEventCallbacks(
+            incompatible_qos=lambda info: self._on_incompatible_qos(topic, info))
+        self.create_subscription(msg_type, topic, callback, INPUT_QOS, raw=True,
+                                 qos_overriding_options=INPUT_QOS_OVERRIDES,
+                                 event_callbacks=events)
+
+    def _on_joint_state(self, data: bytes) -> None:
+        self.processor.on_joint_state(data, time.monotonic_ns())
+
+    def _on_joint_state_with_info(self, data: bytes, info: dict) -> None:
+        self.processor.on_joint_state(data, time.monotonic_ns(),
+                                      info['publication_sequence_number'])
+
+    def _on_odometry(self, data: bytes) -> None:
+        self.processor.on_odometry(data, time.monotonic_ns())
+
+    @guarded
+    def _on_incompatible_qos(self, topic: str, info: QoSRequestedIncompatibleQoSInfo) -> None:
+        self.health.events['incompatible_qos'] += 1
+        resolved = self.resolve_topic_name(topic)
+        self.get_logger().error(
+            f'a publisher on {resolved} offers QoS this subscription cannot take '
+            f'({QoSPolicyKind(info.last_policy_kind).name}): nothing arrives from it; for a '
+            f'best-effort publisher set qos_overrides.{resolved}.subscription.reliability '
+            'to best_effort')
+
+    def _load_model_at_start_up(self) -> None:
+        """Model from a parameter or file (errors are fatal), else from the latched topic."""
+        config = self.config
+        if config.robot_description:
+            model = RobotModel.from_xml(config.robot_description, config.floating_base)
+        elif config.urdf_path:
+            model = RobotModel.from_file(config.urdf_path, config.floating_base)
+        else:
+            self.create_subscription(String, 'robot_description', self._on_robot_description,
+                                     LATCHED_QOS)
+            return
+        self.processor.use_model(model)
+
+    @guarded
+    def _on_robot_description(self, msg: String) -> None:
+        self.processor.on_description(msg.data)
+
+    @guarded
+    def _publish_diagnostics(self) -> None:
+        snapshot = take_snapshot(self.processor, DIAGNOSTICS_PERIOD)
+        stamp = self.get_clock().now().to_msg()
+        self._send_diagnostics(serialize_message(
+            diagnostics_message(snapshot, self.get_fully_qualified_name(), stamp)))
+
+    def _set_rate_timer(self) -> None:
+        if self.rate_timer is not None:
+            self.destroy_timer(self.rate_timer)
+            self.rate_timer = None
+        if self.config.publish_rate > 0:
+            self.rate_timer = self.create_timer(1.0 / self.config.publish_rate,
+                                                self.processor.on_rate_tick)
+
+    def _normalize_parameters(self, changed: list) -> list:
+        """Store accepted values in their declared types (50 as 50.0, [] as a string array)."""
+        return [parameters.normalized(parameter) for parameter in changed]
+
+    def _check_parameters(self, changed: list) -> SetParametersResult:
+        """Refuse bad values, frames the model lacks, and a description that does not fit."""
+        proposed = parameters.values(self)
+        proposed.update({p.name: p.value for p in changed})
+        names = {p.name for p in changed}
+        try:
+            config = config_from_values(proposed)
+            model = self.model
+            if 'robot_description' in names and config.robot_description:
+                try:
+                    model = RobotModel.from_xml(config.robot_description, config.floating_base)
+                except ModelError as error:
+                    self.processor.refuse_description(str(error))
+                    raise
+            if model is not None and ('robot_description' in names
+                                      or not names.isdisjoint(FRAME_PARAMETERS)):
+                try:
+                    check_frames(model, config)
+                except FrameError as error:
+                    if 'robot_description' in names:
+                        self.processor.refuse_description(f'model "{model.name}": {error}')
+                    raise
+        except (ConfigError, FrameError, ModelError) as error:
+            return SetParametersResult(successful=False, reason=str(error))
+        self._accepted_model = model if 'robot_description' in names else None
+        return SetParametersResult(successful=True)
+
+    def _apply_parameters(self, changed: list) -> None:
+        """Rebuild what the change invalidates; keep the rest of the held state."""
+        names = {p.name for p in changed}
+        config = config_from_values(parameters.values(self))
+        model, self._accepted_model = self._accepted_model, None
+        if model is not None:
+            self.processor.config = config
+            self.processor.use_model(model)
+        else:
+            self.processor.reconfigure(config, names)
+        if 'publish_rate' in names:
+            self._set_rate_timer()

@@ -1,0 +1,143 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""The node's parameters as data: specs, coercion of what ROS tools send, and validation."""
+
+from array import array
+from dataclasses import dataclass
+import enum
+from typing import Any, Mapping
+
+from wbk_ros.core import ConfigError, ContactModel, parse_contact_model, parse_reference_frame
+from wbk_ros.pipeline.topic_names import topic_token
+
+
+class Kind(enum.Enum):
+    """The type a parameter holds, as its refusals name it."""
+
+    STRING = 'string'
+    BOOL = 'bool'
+    DOUBLE = 'double'
+    STRING_LIST = 'string list'
+
+
+@dataclass(frozen=True)
+class ParameterSpec:
+    """One parameter: its type, default and description."""
+
+    name: str
+    kind: Kind
+    default: Any
+    description: str
+    read_only: bool = False
+
+
+SPECS = (
+    ParameterSpec('robot_description', Kind.STRING, '',
+                  'URDF XML; "" = urdf_path, else the robot_description topic'),
+    ParameterSpec('urdf_path', Kind.STRING, '',
+                  'URDF file read at start-up when robot_description is ""', read_only=True),
+    ParameterSpec('floating_base', Kind.BOOL, True,
+                  'free-flyer root fed by odom; false = fixed base', read_only=True),
+    ParameterSpec('base_frame', Kind.STRING, '',
+                  'odometry child frame, fixed to the root; "" = URDF root'),
+    ParameterSpec('world_frame', Kind.STRING, '',
+                  'frame of the outputs; "" = odom header.frame_id, else odom'),
+    ParameterSpec('links', Kind.STRING_LIST, (), 'links published; [] = all links'),
+    ParameterSpec('contact_frames', Kind.STRING_LIST, (), 'frames in rigid contact'),
+    ParameterSpec('contact_model', Kind.STRING, 'point',
+                  '"point" (3 rows per contact) or "surface" (6 rows)'),
+    ParameterSpec('reference_frame', Kind.STRING, 'LOCAL_WORLD_ALIGNED',
+                  'residual and Jacobian frame: LOCAL_WORLD_ALIGNED, LOCAL or WORLD'),
+    ParameterSpec('publish_rate', Kind.DOUBLE, 0.0, 'output rate [Hz]; 0 = on each joint state'),
+    ParameterSpec('odom_timeout', Kind.DOUBLE, 0.1,
+                  '|odometry age| [s] vs the joint state above which inputs warn'),
+    ParameterSpec('slip_threshold', Kind.DOUBLE, 0.05,
+                  'contact velocity norm [m/s] above which contacts warn'),
+    ParameterSpec('publish_jacobians', Kind.BOOL, False,
+                  'also publish the stacked contact Jacobian'),
+    ParameterSpec('require_all_joints', Kind.BOOL, True,
+                  'publish only once every movable joint has arrived'),
+)
+SPEC = {spec.name: spec for spec in SPECS}
+NON_NEGATIVE = ('publish_rate', 'odom_timeout', 'slip_threshold')
+FRAME_PARAMETERS = ('base_frame', 'links', 'contact_frames')
+"""Parameters that name frames of the model, checked against it."""
+
+
+@dataclass(frozen=True)
+class Config:
+    """Validated parameter values."""
+
+    robot_description: str
+    urdf_path: str
+    floating_base: bool
+    base_frame: str
+    world_frame: str
+    links: tuple
+    contact_frames: tuple
+    contact_model: ContactModel
+    reference_frame: str
+    publish_rate: float
+    odom_timeout: float
+    slip_threshold: float
+    publish_jacobians: bool
+    require_all_joints: bool
+
+
+def coerce(name: str, value: Any) -> Any:
+    """
+    Return `value` as parameter `name` holds it; ConfigError naming the expected type if unfit.
+
+    What the `ros2` command line and YAML send: an integer for a double (`50`), an empty list
+    of any element type for a string list (`[]` arrives as a bool array, or from a params file
+    as no value at all), and no value for the default.
+    """
+    spec = SPEC.get(name)
+    if spec is None:
+        raise ConfigError(f'unknown parameter "{name}"')
+    if value is None:
+        return spec.default
+    kind = spec.kind
+    if kind is Kind.DOUBLE and isinstance(value, (int, float)) and not isinstance(value, bool):
+        return float(value)
+    if kind is Kind.STRING and isinstance(value, str) or kind is Kind.BOOL and isinstance(
+            value, bool):
+        return value
+    if kind is Kind.STRING_LIST and isinstance(value, (list, tuple, array)):
+        if all(isinstance(item, str) for item in value):
+            return tuple(value)
+    raise ConfigError(f'parameter "{name}" must be a {kind.value}, got {_described(value)}')
+
+
+def config_from_values(values: Mapping[str, Any]) -> Config:
+    """Validate parameter values (defaults for those not given) into a Config."""
+    merged = {spec.name: spec.default for spec in SPECS}
+    merged.update({name: coerce(name, value) for name, value in values.items()})
+    for name in NON_NEGATIVE:
+        if not merged[name] >= 0.0:
+            raise ConfigError(f'parameter "{name}" must be >= 0, got {merged[name]}')
+    for name, parse in (('contact_model', parse_contact_model),
+                        ('reference_frame', parse_reference_frame)):
+        try:
+            parse(merged[name])
+        except ConfigError as error:
+            raise ConfigError(f'parameter "{name}": {error}') from None
+    _check_tokens(merged['contact_frames'])
+    merged['contact_model'] = parse_contact_model(merged['contact_model'])
+    return Config(**merged)
+
+
+def _check_tokens(frames: tuple) -> None:
+    """Refuse two contact frames whose topic tokens collide: they would share one topic."""
+    seen = {}
+    for frame in frames:
+        token = topic_token(frame)
+        if token in seen:
+            raise ConfigError(f'parameter "contact_frames": "{seen[token]}" and "{frame}" '
+                              f'both become topic token "{token}"')
+        seen[token] = frame
+
+
+def _described(value: Any) -> str:
+    text = repr(value)
+    return f'{type(value).__name__} {text if len(text) <= 60 else text[:57] + "..."}'

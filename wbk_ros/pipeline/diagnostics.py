@@ -1,0 +1,155 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The health report: a snapshot taken from the processor, and a pure builder of the message.
+
+Status names carry the node's fully qualified name (`/robot1/wbk: inputs`), as diagnostic
+aggregators expect of several robots; `hardware_id` is the robot's model name.
+"""
+
+from dataclasses import dataclass
+import time
+from typing import Optional
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+
+from wbk_ros.pipeline.processor import InputProcessor
+
+OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
+RATE_SHORTFALL = 0.95
+"""Inputs WARN when the joint-state rate taken is below this share of the rate sent."""
+
+
+@dataclass(frozen=True)
+class Status:
+    """One DiagnosticStatus, before it becomes a message."""
+
+    level: int
+    message: str
+    values: dict
+
+
+@dataclass(frozen=True)
+class HealthSnapshot:
+    """What the report says, taken once per period."""
+
+    model: Status
+    inputs: Status
+    contacts: Status
+    compute: Status
+    hardware_id: str
+
+
+def take_snapshot(processor: InputProcessor, period_s: float,
+                  now_ns: Optional[int] = None) -> HealthSnapshot:
+    """Read the processor's health; the period's rates and timings start anew."""
+    now_ns = time.monotonic_ns() if now_ns is None else now_ns
+    model = processor.model
+    return HealthSnapshot(_model(processor), _inputs(processor, period_s, now_ns),
+                          _contacts(processor), _compute(processor), model.name if model else '')
+
+
+def diagnostics_message(snapshot: HealthSnapshot, node_name: str, stamp) -> DiagnosticArray:
+    """Build the DiagnosticArray of a snapshot, statuses named `<node_name>: <part>`."""
+    msg = DiagnosticArray()
+    msg.header.stamp = stamp
+    msg.status = [
+        DiagnosticStatus(level=status.level, name=f'{node_name}: {part}', message=status.message,
+                         hardware_id=snapshot.hardware_id,
+                         values=[KeyValue(key=key, value=str(value))
+                                 for key, value in status.values.items()])
+        for part, status in (('model', snapshot.model), ('inputs', snapshot.inputs),
+                             ('contacts', snapshot.contacts), ('compute', snapshot.compute))]
+    return msg
+
+
+def _model(processor: InputProcessor) -> Status:
+    model, encoder = processor.model, processor.encoder
+    if model is None:
+        return Status(WARN, 'awaiting ' + processor.model_problem, {})
+    values = {'name': model.name, 'nq': model.nq, 'nv': model.nv,
+              'links': len(model.link_names), 'movable joints': len(model.joint_names),
+              'mimic joints': f'{len(model.mimic_joint_names)} '
+                              f'({"driven here" if model.coupling else "by Pinocchio"})',
+              'published links': len(encoder.kinematics.link_names) if encoder else 0,
+              'descriptions refused': processor.health.events['description_rejected']}
+    if encoder is None:
+        return Status(ERROR, processor.model_problem, values)
+    return Status(OK, f'model "{model.name}" loaded', values)
+
+
+def _inputs(processor: InputProcessor, period_s: float, now_ns: int) -> Status:
+    health, config = processor.health, processor.config
+    taken, sent = health.joint_states.take_rates(period_s)
+    odom_rate, _ = health.odometry.take_rates(period_s)
+    values = {
+        'joint_states rate [Hz]': f'{taken:.1f}',
+        'joint_states sent [Hz]': f'{sent:.1f}',
+        'joint_states age [s]': f'{health.joint_states.age_s(now_ns):.3f}',
+        'odom rate [Hz]': f'{odom_rate:.1f}',
+        'odom age [s]': f'{health.odometry.age_s(now_ns):.3f}',
+        'unknown joint names ignored': ' '.join(sorted(health.unknown_names)),
+    }
+    values.update({f'rejected: {reason}': count
+                   for reason, count in sorted(health.rejected.items())})
+    values.update({f'event: {event}': count for event, count in sorted(health.events.items())
+                   if event != 'description_rejected'})
+    awaited = _awaited(processor)
+    values['awaiting'] = '; '.join(awaited)
+    pairing = processor.odometry_age_s()
+    if pairing is not None:
+        values['odom age vs joint state [s]'] = f'{pairing:.3f}'
+    if awaited:
+        return Status(WARN, 'awaiting ' + '; '.join(awaited), values)
+    if sent > 0 and taken < RATE_SHORTFALL * sent:
+        return Status(WARN, f'joint states lost before they were taken: {taken:.0f} of '
+                            f'{sent:.0f} Hz (an executor that cannot keep up?)', values)
+    if config.floating_base and health.odometry.age_s(now_ns) > config.odom_timeout:
+        return Status(WARN, 'no odometry for longer than odom_timeout', values)
+    if config.floating_base and pairing is not None and abs(pairing) > config.odom_timeout:
+        side = 'older' if pairing > 0 else 'newer'
+        return Status(WARN, f'odometry {abs(pairing):.3f} s {side} than the joint state '
+                            '(beyond odom_timeout)', values)
+    return Status(OK, 'inputs flowing', values)
+
+
+def _awaited(processor: InputProcessor) -> list:
+    state = processor.state
+    if state is None:
+        return ['robot_description' if processor.model is None
+                else 'parameters that fit the model']
+    awaited = []
+    missing = state.missing_joints
+    if missing and processor.config.require_all_joints:
+        awaited.append(f'joint_states for {len(missing)} joints: {" ".join(missing)}')
+    if not state.base_known:
+        awaited.append('odom')
+    return awaited
+
+
+def _contacts(processor: InputProcessor) -> Status:
+    config, encoder = processor.config, processor.encoder
+    if encoder is None or not config.contact_frames:
+        return Status(OK, 'no contact frames', {})
+    norms = encoder.residual_norms
+    if norms is None:
+        lacking = processor.state.joints_without_velocity
+        reason = (f'no velocity for {len(lacking)} joints: {" ".join(lacking)}' if lacking
+                  else 'no base twist')
+        return Status(OK, f'residuals not published: {reason}',
+                      {'frames': ' '.join(config.contact_frames)})
+    values = {f'{frame} |J_c v| [m/s]': f'{norm:.3g}'
+              for frame, norm in zip(config.contact_frames, norms)}
+    slipping = [frame for frame, norm in zip(config.contact_frames, norms)
+                if norm > config.slip_threshold]
+    if slipping:
+        return Status(WARN, 'above slip_threshold: ' + ' '.join(slipping), values)
+    return Status(OK, 'contacts hold', values)
+
+
+def _compute(processor: InputProcessor) -> Status:
+    compute = processor.compute
+    mean, worst = compute.take()
+    return Status(OK, f'mean {mean * 1e6:.0f} us per update', {
+        'mean [us]': f'{mean * 1e6:.1f}', 'max [us]': f'{worst * 1e6:.1f}',
+        'updates': compute.total_count})

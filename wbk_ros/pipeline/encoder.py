@@ -1,0 +1,123 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""The output messages of one kinematics set-up, kept as CDR bytes and patched every update."""
+
+from typing import Optional
+
+from geometry_msgs.msg import PointStamped, TwistStamped, Vector3Stamped
+import numpy as np
+import pinocchio as pin
+from rclpy.serialization import serialize_message
+
+from wbk_ros.core import Kinematics, WholeBodyKinematics
+from wbk_ros.pipeline import outputs
+from wbk_ros.pipeline.outputs import Sink
+from wbk_ros.wire import conversions
+from wbk_ros.wire.cdr import STAMP, STAMP_BYTES
+from wbk_ros.wire.templates import FramedMessage, SerializedMessage
+
+
+class OutputEncoder:
+    """
+    Turns each update's Kinematics into the output messages and sends them.
+
+    Lives as long as its kinematics (links, contacts, contact model, reference frame) and the
+    Jacobian choice; the world frame may change under it (the stamped outputs are laid out again).
+    """
+
+    def __init__(self, kinematics: WholeBodyKinematics, sink: Sink, with_jacobian: bool):
+        self.kinematics = kinematics
+        self.with_jacobian = with_jacobian
+        self._sink = sink
+        links, contacts = len(kinematics.link_names), len(kinematics.contact_frames)
+        rows, nv = kinematics.contact_rows, kinematics.model.nv
+        self.poses = FramedMessage(lambda: conversions.pose_array(links),
+                                   conversions.fill_pose_array, (links, 7))
+        self.com = FramedMessage(PointStamped, conversions.fill_point, (3,))
+        self.com_velocity = FramedMessage(Vector3Stamped, conversions.fill_vector, (3,))
+        self.residual = SerializedMessage(
+            conversions.labelled_array(('contact', 'component'), (contacts, rows)),
+            conversions.fill_array, (contacts, rows))
+        self.jacobian = SerializedMessage(
+            conversions.labelled_array(('row', 'column'), (contacts * rows, nv)),
+            conversions.fill_array, (contacts * rows, nv))
+        self.twists = [FramedMessage(TwistStamped, conversions.fill_twist, (6,))
+                       for _ in kinematics.contact_frames]
+        local = kinematics.reference_frame == pin.ReferenceFrame.LOCAL
+        self.twist_frames = (kinematics.contact_frames if local else (None,) * contacts)
+        """Header frame_id of each contact twist; None means the world frame."""
+        self.twist_outputs = [outputs.contact_twist(frame) for frame in kinematics.contact_frames]
+        self.send = {output: sink.add(output) for output in outputs.FIXED_OUTPUTS}
+        self.send_twists = [sink.add(output) for output in self.twist_outputs]
+        self._residual_values = self.residual.values.reshape(-1)
+        self._world_frame: Optional[str] = None
+        """The frame the stamped outputs are laid out for; set by the first update."""
+        self.has_residual = False
+        """The last update had velocities, so `residual` holds its J_c v."""
+        self.send[outputs.LINK_NAMES](
+            serialize_message(conversions.link_names_message(kinematics.link_names)))
+
+    @property
+    def residual_norms(self) -> Optional[np.ndarray]:
+        """Per-contact norm of J_c v at the last update; None when it had no velocities."""
+        return np.linalg.norm(self.residual.values, axis=1) if self.has_residual else None
+
+    @property
+    def com_values(self) -> np.ndarray:
+        """Return the CoM position of the last update, as sent."""
+        return self._framed_com.values
+
+    @property
+    def com_velocity_values(self) -> np.ndarray:
+        """Return the CoM velocity of the last update with velocities, as sent."""
+        return self._framed_com_velocity.values
+
+    def send_update(self, k: Kinematics, stamp: tuple, world_frame: str) -> None:
+        """Write the outputs of `k`, stamped (sec, nanosec) in `world_frame`, and send them."""
+        send = self.send
+        if world_frame != self._world_frame:
+            self._frame_outputs(world_frame)
+        stamp_bytes = STAMP.pack(*stamp)
+        for buffer in self._stamped:
+            buffer[STAMP_BYTES] = stamp_bytes
+        poses, com = self._framed_poses, self._framed_com
+        k.write_link_poses(poses.values)
+        send[outputs.LINK_POSES](poses.buffer)
+        com.values[:] = k.com()
+        send[outputs.COM](com.buffer)
+        if self.with_jacobian:
+            self.jacobian.values[:] = k.contact_jacobian()
+            send[outputs.CONTACT_JACOBIAN](self.jacobian.buffer)
+        self.has_residual = k.has_velocity
+        if k.has_velocity:
+            self._send_velocities(k)
+
+    def _send_velocities(self, k: Kinematics) -> None:
+        send, velocity = self.send, self._framed_com_velocity
+        velocity.values[:] = k.com_velocity()
+        send[outputs.COM_VELOCITY](velocity.buffer)
+        self._residual_values[:] = k.contact_residual()
+        send[outputs.CONTACT_RESIDUAL](self.residual.buffer)
+        for message, send_twist, twist in zip(self._framed_twists, self.send_twists,
+                                              k.contact_velocities()):
+            message.values[:] = twist
+            send_twist(message.buffer)
+
+    def _frame_outputs(self, world_frame: str) -> None:
+        """Lay out the stamped outputs for a new world frame (contact twists in LOCAL excepted)."""
+        self._framed_poses = self.poses.framed(world_frame)
+        self._framed_com = self.com.framed(world_frame)
+        self._framed_com_velocity = self.com_velocity.framed(world_frame)
+        self._framed_twists = [message.framed(frame or world_frame)
+                               for frame, message in zip(self.twist_frames, self.twists)]
+        self._stamped = [message.buffer for message in (
+            self._framed_poses, self._framed_com, self._framed_com_velocity,
+            *self._framed_twists)]
+        """The buffers whose header stamp every update rewrites."""
+        self._world_frame = world_frame
+
+    def retire(self, keep: tuple = ()) -> None:
+        """Retire the contact twist outputs, except those in `keep` (a successor's)."""
+        for output in self.twist_outputs:
+            if output not in keep:
+                self._sink.retire(output)

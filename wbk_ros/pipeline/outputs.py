@@ -1,0 +1,60 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The outputs as data, and the Sink their bytes go to.
+
+Topics are relative to the node (`~/` is its private namespace): the node resolves them with
+rclpy, the bag tool against its namespace and node name. A Sink hands out one sender per output
+so that an update costs one call per message, wherever the bytes go.
+"""
+
+from dataclasses import dataclass
+from typing import Callable, Protocol
+
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PointStamped, PoseArray, TwistStamped, Vector3Stamped
+from std_msgs.msg import Float64MultiArray, String
+
+from wbk_ros.pipeline.topic_names import topic_token
+
+Sender = Callable[[bytearray], None]
+"""Sends one message's CDR bytes (copied as they are sent: the buffer is reused)."""
+
+
+@dataclass(frozen=True)
+class Output:
+    """One output topic: name relative to the node, message type, and whether it is latched."""
+
+    topic: str
+    msg_type: type
+    latched: bool = False
+    """Transient local, depth 1: the last message reaches late subscribers."""
+
+
+LINK_POSES = Output('~/link_poses', PoseArray)
+LINK_NAMES = Output('~/link_names', String, latched=True)
+CONTACT_RESIDUAL = Output('~/contact_residual', Float64MultiArray)
+CONTACT_JACOBIAN = Output('~/contact_jacobian', Float64MultiArray)
+COM = Output('~/com', PointStamped)
+COM_VELOCITY = Output('~/com_velocity', Vector3Stamped)
+DIAGNOSTICS = Output('/diagnostics', DiagnosticArray)
+FIXED_OUTPUTS = (LINK_POSES, LINK_NAMES, CONTACT_RESIDUAL, CONTACT_JACOBIAN, COM, COM_VELOCITY)
+"""Outputs every model has, in the order they are opened."""
+
+
+def contact_twist(frame: str) -> Output:
+    """Return the twist output of one contact frame: `~/contacts/<token>/twist`."""
+    return Output(f'~/contacts/{topic_token(frame)}/twist', TwistStamped)
+
+
+class Sink(Protocol):
+    """Where output bytes go: rclpy publishers in the node, a bag writer in wbk_bag."""
+
+    def add(self, output: Output) -> Sender:
+        """Make an output ready to send; return its sender."""
+
+    def retire(self, output: Output) -> None:
+        """Stop sending `output` (a contact frame that is gone)."""
+
+    def at(self, log_ns: int) -> None:
+        """Set the log time [ns] of the sends that follow (a bag writes them there)."""
