@@ -5,7 +5,8 @@ Benchmark every stage against its floor, measured in the same run; prints a tabl
 
 Stages: (1) raw Pinocchio floor, (2) core update, (3) node update from callback entry to the last
 publish, (4) the lesson's numpy recursion, (5) end to end across processes against a relay,
-(6) scaling with random trees, (7) node memory growth.
+(6) scaling with random trees, (7) node memory growth, (8) wbk_bag over a 60 s bag against
+the copy floor.
 """
 
 import json
@@ -27,9 +28,12 @@ from conftest import robot_urdf  # noqa: E402, I100 (after the sys.path set-up)
 import end_to_end  # noqa: E402
 from kinematics_reference import random_state  # noqa: E402
 from messages import joint_state, odometry  # noqa: E402
+import offline  # noqa: E402
 from test_lesson_recursion import Tree  # noqa: E402
 from wbk_ros.core import RobotModel, RobotState, WholeBodyKinematics  # noqa: E402
 
+OFFLINE_SECONDS = 60.0
+"""Length of the offline stage's bag [s]."""
 ROBOTS = {
     'talos': ('talos_data/robots/talos_full_v2.urdf', 'base_link',
               ['left_sole_link', 'right_sole_link', 'gripper_left_base_link',
@@ -268,6 +272,7 @@ def main() -> int:
             report[f'{robot} {count} contacts'] = entry
             rows.append((f'{robot} {count}c', floor, core, node, seed))
     report['end_to_end'] = end_to_end_stage()
+    report['offline'] = offline.run(OFFLINE_SECONDS)
     report['scaling_us_per_link'] = scaling(rng)
     report['scaling_peak_rss_gb'] = peak_rss_gb()
     print(f'{"case":<12}{"floor us":>10}{"core us":>10}{"core/fl":>9}{"node us":>10}'
@@ -281,6 +286,7 @@ def main() -> int:
           + f'   600/100 = {ratio}   peak RSS {report["scaling_peak_rss_gb"]:.1f} GB '
           "(Pinocchio's Data grows as links^3)")
     print_end_to_end(report['end_to_end'])
+    offline.print_result(report['offline'])
     print(f'node RSS growth over 100k updates (talos, 2 contacts): '
           f'{report["talos 2 contacts"]["rss_growth_mb_100k"]:.2f} MB')
     out = HERE / 'results' / 'bench.json'

@@ -14,7 +14,7 @@ from std_msgs.msg import String
 from wbk_ros.bag.sink import TYPESTORE
 from wbk_ros.core import RobotModel
 from wbk_ros.demo.gait import SteppingGait
-from wbk_ros.demo.source import DEMO_URDF, fill_messages
+from wbk_ros.demo.messages import DEMO_URDF, fill_messages
 from wbk_ros.resources import config_file
 
 START_NS = 1_000_000_000_000

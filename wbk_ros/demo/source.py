@@ -2,18 +2,16 @@
 # SPDX-License-Identifier: Apache-2.0
 """The demo motion source: the demo humanoid's description, joint states and odometry."""
 
-from builtin_interfaces.msg import Time
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
 from wbk_ros.core import RobotModel
-from wbk_ros.demo.gait import GaitSample, SteppingGait
+from wbk_ros.demo.gait import SteppingGait
+from wbk_ros.demo.messages import DEMO_URDF, fill_messages
 from wbk_ros.node.qos import LATCHED_QOS
 from wbk_ros.resources import config_file
-
-DEMO_URDF = 'demo_humanoid.urdf'
 
 
 class DemoSource(Node):
@@ -41,19 +39,3 @@ class DemoSource(Node):
         fill_messages(sample, now.to_msg(), self.msg_odom, self.msg_joints)
         self.pub_odom.publish(self.msg_odom)
         self.pub_joints.publish(self.msg_joints)
-
-
-def fill_messages(sample: GaitSample, stamp: Time, odom: Odometry, joints: JointState) -> None:
-    """Write one instant of the gait into its Odometry and JointState, both stamped `stamp`."""
-    odom.header.stamp = stamp
-    pose, twist = odom.pose.pose, odom.twist.twist
-    x, y, z, qx, qy, qz, qw = sample.base_pose.tolist()
-    pose.position.x, pose.position.y, pose.position.z = x, y, z
-    pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w = \
-        qx, qy, qz, qw
-    vx, vy, vz, wx, wy, wz = sample.base_twist.tolist()
-    twist.linear.x, twist.linear.y, twist.linear.z = vx, vy, vz
-    twist.angular.x, twist.angular.y, twist.angular.z = wx, wy, wz
-    joints.header.stamp = stamp
-    joints.position = sample.joint_positions.tolist()
-    joints.velocity = sample.joint_velocities.tolist()
