@@ -76,17 +76,24 @@ class BagRun:
         handlers = {self.topics['joint_states']: self._joint_state,
                     self.topics['odom']: self._odometry,
                     self.topics['robot_description']: self._description}
+        copies = {} if not self.options.no_copy_inputs else None
+        rejected, write, at = self.processor.health.rejected, self.writer.write, self.sink.at
+        tick = self._tick_rate if self.processor.config.publish_rate > 0 else None
         progress = self._progress()
         try:
             for record in self.bag.records(set(handlers)):
-                self._tick_rate(record.log_ns)
-                self.sink.at(record.log_ns)
-                if not self.options.no_copy_inputs:
-                    self.writer.write(self.sink.connection(record.topic, record.msgtype),
-                                      record.log_ns, record.data)
-                malformed = self.processor.health.rejected['malformed']
+                if tick is not None:
+                    tick(record.log_ns)
+                at(record.log_ns)
+                if copies is not None:
+                    connection = copies.get(record.topic)
+                    if connection is None:
+                        connection = copies[record.topic] = self.sink.connection(
+                            record.topic, record.msgtype)
+                    write(connection, record.log_ns, record.data)
+                malformed = rejected['malformed']
                 handlers[record.topic](record)
-                if self.processor.health.rejected['malformed'] > malformed:
+                if rejected['malformed'] > malformed:
                     raise BagDamage(f'{record.topic} at log time {record.log_ns}',
                                     'a message that is not whole CDR of its type')
                 if progress is not None:
