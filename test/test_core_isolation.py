@@ -1,11 +1,12 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The core and the demo gait never import rclpy."""
+"""The core and the demo gait never import rclpy; wire, pipeline and bag never rclpy.node."""
 
 import subprocess
 import sys
 
 from conftest import PACKAGE_DIR
+import pytest
 
 BLOCK_RCLPY = """
 import sys
@@ -23,20 +24,6 @@ print("core ok")
 """
 
 
-def test_core_imports_and_runs_without_rclpy():
-    result = subprocess.run([sys.executable, '-c', BLOCK_RCLPY], cwd=PACKAGE_DIR,
-                            capture_output=True, text=True, timeout=60)
-    assert result.returncode == 0, result.stderr
-    assert result.stdout.strip() == 'core ok'
-
-
-def test_the_block_really_blocks():
-    result = subprocess.run([sys.executable, '-c', BLOCK_RCLPY.replace(
-        'import wbk_ros.core,', 'import rclpy, wbk_ros.core,')], cwd=PACKAGE_DIR,
-        capture_output=True, text=True, timeout=60)
-    assert result.returncode != 0 and 'blocked' in result.stderr
-
-
 BLOCK_RCLPY_NODE = """
 import sys
 class Block:
@@ -51,15 +38,25 @@ print("layers ok")
 """
 
 
-def test_wire_pipeline_and_bag_need_no_rclpy_node():
-    result = subprocess.run([sys.executable, '-c', BLOCK_RCLPY_NODE], cwd=PACKAGE_DIR,
-                            capture_output=True, text=True, timeout=60)
+
+def run_blocked(script: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, '-c', script], cwd=PACKAGE_DIR, capture_output=True,
+                          text=True, timeout=60)
+
+
+@pytest.mark.parametrize('script, printed', [(BLOCK_RCLPY, 'core ok'),
+                                             (BLOCK_RCLPY_NODE, 'layers ok')],
+                         ids=['core without rclpy', 'wire, pipeline, bag without rclpy.node'])
+def test_layers_import_and_run_without_what_they_must_not_use(script, printed):
+    result = run_blocked(script)
     assert result.returncode == 0, result.stderr
-    assert result.stdout.strip() == 'layers ok'
+    assert result.stdout.strip() == printed
 
 
-def test_the_layer_block_really_blocks():
-    result = subprocess.run([sys.executable, '-c', BLOCK_RCLPY_NODE.replace(
-        'import wbk_ros.wire.inputs,', 'import wbk_ros.node.node, wbk_ros.wire.inputs,')],
-        cwd=PACKAGE_DIR, capture_output=True, text=True, timeout=60)
+@pytest.mark.parametrize('script, first', [
+    (BLOCK_RCLPY, ('import wbk_ros.core,', 'import rclpy, wbk_ros.core,')),
+    (BLOCK_RCLPY_NODE, ('import wbk_ros.wire.inputs,', 'import wbk_ros.node.node, '
+                                                        'wbk_ros.wire.inputs,'))])
+def test_each_block_really_blocks(script, first):
+    result = run_blocked(script.replace(*first))
     assert result.returncode != 0 and 'blocked' in result.stderr

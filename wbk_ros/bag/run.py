@@ -77,7 +77,7 @@ class BagRun:
                     self.topics['odom']: self._odometry,
                     self.topics['robot_description']: self._description}
         copies = {} if not self.options.no_copy_inputs else None
-        rejected, write, at = self.processor.health.rejected, self.writer.write, self.sink.at
+        rejected, write, at = self.processor.health.rejected, self.sink.write, self.sink.at
         tick = self._tick_rate if self.processor.config.publish_rate > 0 else None
         progress = self._progress()
         try:
@@ -154,6 +154,7 @@ class BagRun:
 
     def finish(self) -> None:
         """Close the output (a valid bag in any case), then write the report and summary."""
+        self.sink.flush()
         self.writer.close()
         if self.record is None:
             return

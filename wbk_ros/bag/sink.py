@@ -9,6 +9,8 @@ from wbk_ros.pipeline.outputs import Output, Sender
 
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 """Message definitions written with each connection, so the bag opens anywhere."""
+BATCH = 4096
+"""Messages held before they are written together, in order (about 4 MB for Talos)."""
 
 
 def type_name(msg_type: type) -> str:
@@ -27,14 +29,33 @@ def resolve(topic: str, namespace: str, node_name: str) -> str:
 
 
 class BagSink:
-    """Writes every output of the pipeline into a bag, under the node's topic names."""
+    """
+    Writes every output of the pipeline into a bag, under the node's topic names.
+
+    Messages are held and written about BATCH at a time, in the order they were sent: the pipeline
+    and the writer then each run on warm caches instead of evicting each other's on every
+    message (measured: 2.0x the copy floor's time written one by one, see the README).
+    """
 
     def __init__(self, writer: Writer, namespace: str = '', node_name: str = 'wbk'):
         self._writer = writer
         self._namespace, self._node_name = namespace, node_name
         self._connections: dict = {}
+        self._held: list = []
+        """(connection, log time, bytes) not yet written."""
         self.log_ns = 0
         """Log time of the message being processed; outputs are written at it."""
+
+    def write(self, connection, log_ns: int, data) -> None:
+        """Write a message (a copy of `data`) after those sent before it."""
+        self._held.append((connection, log_ns, bytes(data)))
+
+    def flush(self) -> None:
+        """Write every held message."""
+        write = self._writer.write
+        for connection, log_ns, data in self._held:
+            write(connection, log_ns, data)
+        self._held.clear()
 
     def connection(self, topic: str, msgtype: str):
         """Return the writer's connection of a topic, added on first use."""
@@ -48,12 +69,14 @@ class BagSink:
         """Return the sender writing `output` at the current log time."""
         connection = self.connection(resolve(output.topic, self._namespace, self._node_name),
                                      type_name(output.msg_type))
-        write = self._writer.write
-        return lambda payload: write(connection, self.log_ns, payload)
+        held = self._held
+        return lambda payload: held.append((connection, self.log_ns, bytes(payload)))
 
     def retire(self, output: Output) -> None:
         """Keep the connection: a bag's topics stay listed once written."""
 
     def at(self, log_ns: int) -> None:
-        """Write the sends that follow at `log_ns`."""
+        """Write the sends that follow at `log_ns`; write the held ones once BATCH are held."""
         self.log_ns = log_ns
+        if len(self._held) >= BATCH:
+            self.flush()
