@@ -206,3 +206,17 @@ def test_help_documents_every_option():
                    '--storage', '--report', '--csv', '--no-copy-inputs', '--overwrite',
                    '--quiet', '--namespace'):
         assert f' {option}' in result.stdout, option
+
+
+def test_the_demo_records_a_bag_wbk_bag_reads(tmp_path):
+    demo = str(Path(sys.executable).parent / 'wbk_demo')
+    result = subprocess.run([demo, '--record', str(tmp_path / 'demo'), '--duration', '0.5'],
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stderr
+    assert run(tmp_path / 'demo', '-o', tmp_path / 'out', '-p',
+               'contact_frames:=[l_sole, r_sole]') == 0
+    topics = read_bag(tmp_path / 'out')
+    assert len(topics['/wbk/link_poses']) == len(topics['/joint_states']) == 250
+    stance = [np.frombuffer(data[-48:], dtype='<f8') for _, data in
+              topics['/wbk/contact_residual']]
+    assert max(np.linalg.norm(row.reshape(2, 3), axis=1).min() for row in stance) < 1e-9

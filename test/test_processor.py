@@ -144,9 +144,11 @@ def test_a_parameter_change_keeps_what_it_does_not_invalidate():
     assert len(poses(sink)) == count + 1
 
 
-def test_the_world_frame_follows_its_parameter_on_a_fixed_base():
-    p, sink = processor(floating_base=False)
-    p.use_model(RobotModel.from_file(DEMO_URDF, floating_base=False))
+@pytest.mark.parametrize('floating', [False, True])
+def test_the_world_frame_follows_its_parameter_on_either_base(floating):
+    p, sink = processor(floating_base=floating)
+    p.use_model(RobotModel.from_file(DEMO_URDF, floating_base=floating))
+    p.on_odometry(odom(1.0), 0)
     p.on_joint_state(joints(MODEL.joint_names, 1.0), 0)
     p.reconfigure(config_from_values({**vars_of(p.config), 'world_frame': 'map'}),
                   {'world_frame'})
