@@ -38,7 +38,6 @@ print("layers ok")
 """
 
 
-
 def run_blocked(script: str) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, '-c', script], cwd=PACKAGE_DIR, capture_output=True,
                           text=True, timeout=60)
@@ -55,8 +54,8 @@ def test_layers_import_and_run_without_what_they_must_not_use(script, printed):
 
 @pytest.mark.parametrize('script, first', [
     (BLOCK_RCLPY, ('import wbk_ros.core,', 'import rclpy, wbk_ros.core,')),
-    (BLOCK_RCLPY_NODE, ('import wbk_ros.wire.inputs,', 'import wbk_ros.node.node, '
-                                                        'wbk_ros.wire.inputs,'))])
+    (BLOCK_RCLPY_NODE, ('import wbk_ros.wire.inputs,',
+                        'import wbk_ros.node.node, wbk_ros.wire.inputs,'))])
 def test_each_block_really_blocks(script, first):
     result = run_blocked(script.replace(*first))
     assert result.returncode != 0 and 'blocked' in result.stderr
