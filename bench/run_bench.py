@@ -124,14 +124,16 @@ def node_us(model_path, q, v, names, positions, velocities, contacts, updates: i
     rclpy.init()
     node = WbkNode(parameter_overrides=[Parameter('urdf_path', value=str(model_path)),
                                         Parameter('contact_frames', value=contacts)])
-    node._on_odometry(serialize_message(odometry(q[:7], v[:6], 'base_link')))
+    callbacks = {s.topic_name: s.callback for s in node.subscriptions}
+    on_joint_state = callbacks['/joint_states']
+    callbacks['/odom'](serialize_message(odometry(q[:7], v[:6], 'base_link')))
     msg = serialize_message(joint_state(names, positions, velocities))
-    per_update = median_us(lambda: node._on_joint_state(msg))
+    per_update = median_us(lambda: on_joint_state(msg))
     for _ in range(1000):
-        node._on_joint_state(msg)
+        on_joint_state(msg)
     rss_start = rss_mb()
     for _ in range(updates):
-        node._on_joint_state(msg)
+        on_joint_state(msg)
     growth = rss_mb() - rss_start
     node.destroy_node()
     rclpy.shutdown()

@@ -26,13 +26,15 @@ def main() -> int:
     rclpy.init()
     node = WbkNode(parameter_overrides=[Parameter('urdf_path', value=str(robot_urdf(path))),
                                         Parameter('contact_frames', value=contacts[:2])])
-    node._on_odometry(serialize_message(odometry(q[:7], v[:6], 'base_link')))
+    callbacks = {s.topic_name: s.callback for s in node.subscriptions}
+    on_joint_state = callbacks['/joint_states']
+    callbacks['/odom'](serialize_message(odometry(q[:7], v[:6], 'base_link')))
     msg = serialize_message(joint_state(names, positions, velocities))
     for _ in range(1000):
-        node._on_joint_state(msg)
+        on_joint_state(msg)
     start = rss_mb()
     for i in range(options.updates):
-        node._on_joint_state(msg)
+        on_joint_state(msg)
         if i % 200_000 == 0:
             print(f'{i:>8} updates  RSS {rss_mb():.1f} MB', flush=True)
     growth = rss_mb() - start

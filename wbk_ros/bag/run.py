@@ -136,7 +136,7 @@ class BagRun:
             self._next_tick = log_ns + period
         while log_ns >= self._next_tick:
             self.sink.at(self._next_tick)
-            self.processor.on_rate_tick(self._next_tick)
+            self.processor.on_rate_tick()
             self._next_tick += period
 
     def _keep(self, log_ns: int) -> None:

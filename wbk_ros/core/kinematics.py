@@ -78,7 +78,8 @@ class WholeBodyKinematics:
         pin.updateFramePlacements(model, data)
         jacobians = self._jacobians
         for k, frame_id in enumerate(self._contact_ids):
-            jacobians[k] = self._independent(pin.getFrameJacobian(model, data, frame_id, frame))
+            jacobian = pin.getFrameJacobian(model, data, frame_id, frame)
+            jacobians[k] = jacobian if coupling is None else jacobian.dot(coupling.fold)
         if v is not None:
             velocity = self._v
             velocity[:] = v

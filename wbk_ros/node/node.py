@@ -45,9 +45,9 @@ class WbkNode(Node):
         self.sink = PublisherSink(self)
         self.processor = InputProcessor(config, self.sink, self._now_ns, self.log)
         self._send_diagnostics = self.sink.add(outputs.DIAGNOSTICS)
-        self._subscribe_input(Odometry, 'odom', self._on_odometry)
+        self._subscribe_input(Odometry, 'odom', self.processor.on_odometry)
         self._subscribe_input(JointState, 'joint_states', self._on_joint_state_with_info
-                              if message_info else self._on_joint_state)
+                              if message_info else self.processor.on_joint_state)
         self._load_model_at_start_up()
         self.add_pre_set_parameters_callback(self._normalize_parameters)
         self.add_on_set_parameters_callback(self._check_parameters)
@@ -83,15 +83,9 @@ class WbkNode(Node):
                                  qos_overriding_options=INPUT_QOS_OVERRIDES,
                                  event_callbacks=events)
 
-    def _on_joint_state(self, data: bytes) -> None:
-        self.processor.on_joint_state(data, time.monotonic_ns())
-
     def _on_joint_state_with_info(self, data: bytes, info: dict) -> None:
         self.processor.on_joint_state(data, time.monotonic_ns(),
                                       info['publication_sequence_number'])
-
-    def _on_odometry(self, data: bytes) -> None:
-        self.processor.on_odometry(data, time.monotonic_ns())
 
     @guarded
     def _on_incompatible_qos(self, topic: str, info: QoSRequestedIncompatibleQoSInfo) -> None:

@@ -47,14 +47,19 @@ class OutputEncoder:
         self.twist_frames = (kinematics.contact_frames if local else (None,) * contacts)
         """Header frame_id of each contact twist; None means the world frame."""
         self.twist_outputs = [outputs.contact_twist(frame) for frame in kinematics.contact_frames]
-        self.send = {output: sink.add(output) for output in outputs.FIXED_OUTPUTS}
+        send = {output: sink.add(output) for output in outputs.FIXED_OUTPUTS}
+        self._send_poses, self._send_com = send[outputs.LINK_POSES], send[outputs.COM]
+        self._send_com_velocity = send[outputs.COM_VELOCITY]
+        self._send_residual = send[outputs.CONTACT_RESIDUAL]
+        self._send_jacobian = send[outputs.CONTACT_JACOBIAN]
+        """Senders bound once: an Output key hashes its fields on every lookup."""
         self.send_twists = [sink.add(output) for output in self.twist_outputs]
         self._residual_values = self.residual.values.reshape(-1)
         self._world_frame: Optional[str] = None
         """The frame the stamped outputs are laid out for; set by the first update."""
         self.has_residual = False
         """The last update had velocities, so `residual` holds its J_c v."""
-        self.send[outputs.LINK_NAMES](
+        send[outputs.LINK_NAMES](
             serialize_message(conversions.link_names_message(kinematics.link_names)))
 
     @property
@@ -74,7 +79,6 @@ class OutputEncoder:
 
     def send_update(self, k: Kinematics, stamp: tuple, world_frame: str) -> None:
         """Write the outputs of `k`, stamped (sec, nanosec) in `world_frame`, and send them."""
-        send = self.send
         if world_frame != self._world_frame:
             self._frame_outputs(world_frame)
         stamp_bytes = STAMP.pack(*stamp)
@@ -82,22 +86,22 @@ class OutputEncoder:
             buffer[STAMP_BYTES] = stamp_bytes
         poses, com = self._framed_poses, self._framed_com
         k.write_link_poses(poses.values)
-        send[outputs.LINK_POSES](poses.buffer)
+        self._send_poses(poses.buffer)
         com.values[:] = k.com()
-        send[outputs.COM](com.buffer)
+        self._send_com(com.buffer)
         if self.with_jacobian:
             self.jacobian.values[:] = k.contact_jacobian()
-            send[outputs.CONTACT_JACOBIAN](self.jacobian.buffer)
+            self._send_jacobian(self.jacobian.buffer)
         self.has_residual = k.has_velocity
         if k.has_velocity:
             self._send_velocities(k)
 
     def _send_velocities(self, k: Kinematics) -> None:
-        send, velocity = self.send, self._framed_com_velocity
+        velocity = self._framed_com_velocity
         velocity.values[:] = k.com_velocity()
-        send[outputs.COM_VELOCITY](velocity.buffer)
+        self._send_com_velocity(velocity.buffer)
         self._residual_values[:] = k.contact_residual()
-        send[outputs.CONTACT_RESIDUAL](self.residual.buffer)
+        self._send_residual(self.residual.buffer)
         for message, send_twist, twist in zip(self._framed_twists, self.send_twists,
                                               k.contact_velocities()):
             message.values[:] = twist

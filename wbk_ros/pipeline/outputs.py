@@ -57,4 +57,4 @@ class Sink(Protocol):
         """Stop sending `output` (a contact frame that is gone)."""
 
     def at(self, log_ns: int) -> None:
-        """Set the log time [ns] of the sends that follow (a bag writes them there)."""
+        """Set the log time [ns] of the sends that follow; the driver calls it (the bag tool)."""

@@ -93,7 +93,7 @@ class InputProcessor:
         self.odom_stamp_ns: Optional[int] = None
         self.last_joint_stamp_ns: Optional[int] = None
         self.pending: Optional[tuple] = None
-        """(stamp, receipt_ns) of the joint state the next rate tick publishes."""
+        """Stamp (sec, nanosec) of the joint state the next rate tick publishes."""
         self._streams: dict = {}
         self._last_stream: tuple = (None, None)
         """(names, stream) of the last joint state: a reader hands the same tuple again."""
@@ -178,9 +178,9 @@ class InputProcessor:
         self.log.error(f'robot_description refused: {reason}{kept}')
 
     @guarded
-    def on_odometry(self, data: bytes, receipt_ns: int) -> None:
-        """Take a serialized nav_msgs/Odometry received at `receipt_ns` (steady clock)."""
-        self.health.odometry.tick(receipt_ns)
+    def on_odometry(self, data: bytes, receipt_ns: Optional[int] = None) -> None:
+        """Take a serialized nav_msgs/Odometry received at `receipt_ns` (steady clock; now)."""
+        self.health.odometry.tick(time.monotonic_ns() if receipt_ns is None else receipt_ns)
         state = self.state
         if state is None or not self.config.floating_base:
             return
@@ -202,14 +202,17 @@ class InputProcessor:
         self.odom_frame = msg.frame_id or None
 
     @guarded
-    def on_joint_state(self, data: bytes, receipt_ns: int,
+    def on_joint_state(self, data: bytes, receipt_ns: Optional[int] = None,
                        sequence: Optional[int] = None) -> None:
         """
-        Take a serialized sensor_msgs/JointState received at `receipt_ns` (steady clock).
+        Take a serialized sensor_msgs/JointState received at `receipt_ns` (steady clock; now).
 
         `sequence` is its publisher's sequence number where the transport gives one: gaps in it
-        are joint states lost before they were taken.
+        are joint states lost before they were taken. The node subscribes this method itself,
+        with the bytes alone: a callback frame less per message.
         """
+        if receipt_ns is None:
+            receipt_ns = time.monotonic_ns()
         self.health.joint_states.tick(receipt_ns)
         state = self.state
         if state is None:
@@ -235,9 +238,9 @@ class InputProcessor:
         self._check_stream(msg.names, stamp_ns, sequence)
         self.last_joint_stamp_ns = stamp_ns
         if self.config.publish_rate > 0:
-            self.pending = (stamp, receipt_ns)
+            self.pending = stamp
         elif self.ready:
-            self._publish(stamp, receipt_ns)
+            self._publish(stamp)
 
     def _check_stream(self, names: tuple, stamp_ns: int, sequence: Optional[int]) -> None:
         """
@@ -273,18 +276,18 @@ class InputProcessor:
             self.odom_stamp_ns = None
 
     @guarded
-    def on_rate_tick(self, now_ns: Optional[int] = None) -> None:
+    def on_rate_tick(self) -> None:
         """Publish the newest joint state since the last tick (publish_rate > 0)."""
-        pending = self.pending
-        if pending is not None and self.ready:
+        stamp = self.pending
+        if stamp is not None and self.ready:
             self.pending = None
-            self._publish(pending[0], pending[1] if now_ns is None else now_ns)
+            self._publish(stamp)
 
-    def _publish(self, stamp: tuple, log_ns: int) -> None:
+    def _publish(self, stamp: tuple) -> None:
+        """Send the outputs of the held state; the driver has set the sink's time (Sink.at)."""
         started = time.perf_counter()
         state, encoder = self.state, self.encoder
         k = encoder.kinematics.update(state.q, state.v if state.has_velocity else None)
-        self.sink.at(log_ns)
         encoder.send_update(k, stamp, self.world_frame)
         self.compute.add(time.perf_counter() - started)
 
