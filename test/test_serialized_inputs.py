@@ -131,3 +131,14 @@ def test_every_truncation_is_refused_as_malformed(msg, read):
             refused += 1
     unread = 8 if isinstance(msg, JointState) else 0  # the effort count and final padding
     assert refused == len(data) - unread
+
+
+@pytest.mark.parametrize('msg, reader', [
+    (JointState(name=['left'], position=[1.0], velocity=[3.0]), JointStateReader),
+    (Odometry(child_frame_id='base_link'), OdometryReader)])
+def test_a_big_endian_payload_is_refused_not_misread(msg, reader):
+    data = serialize_message(msg)
+    read = reader().read
+    read(data)
+    with pytest.raises(MalformedMessageError, match='not little-endian CDR .encapsulation 0000'):
+        read(b'\x00\x00' + data[2:])

@@ -106,8 +106,9 @@ class WholeBodyKinematics:
     def _center_of_mass(self, generation: int, view: str) -> np.ndarray:
         """Return the view `view` (com or com_velocity) of this generation, computed once."""
         if self._com_generation != generation:
-            jacobian = self._independent(
-                pin.jacobianCenterOfMass(self.model.pin_model, self.data, False))
+            jacobian = pin.jacobianCenterOfMass(self.model.pin_model, self.data, False)
+            if self._coupling is not None:
+                jacobian = jacobian.dot(self._coupling.fold)
             com = self._pinocchio_com
             self._com[0] = self.data.com[0] if com is None else com
             jacobian.dot(self._v, self._com[1])

@@ -45,11 +45,14 @@ def aligned(position: int, size: int) -> int:
     return position + padding(position, size)
 
 
-def check_header(data: bytes, what: str) -> None:
-    """Refuse bytes that do not start with the little-endian CDR encapsulation header."""
-    if data[:2] != CDR_LITTLE_ENDIAN[:2]:
-        raise MalformedMessageError(
-            f'{what} is not little-endian CDR (encapsulation {bytes(data[:2]).hex() or "none"})')
+ENCAPSULATION = CDR_LITTLE_ENDIAN[:2]
+"""The two bytes that name the representation: plain CDR, little-endian."""
+
+
+def not_little_endian(data: bytes, what: str) -> MalformedMessageError:
+    """Return the error for bytes whose encapsulation is not little-endian CDR."""
+    return MalformedMessageError(
+        f'{what} is not little-endian CDR (encapsulation {bytes(data[:2]).hex() or "none"})')
 
 
 def doubles(count: int) -> struct.Struct:

@@ -18,11 +18,12 @@ import numpy as np
 
 from wbk_ros.wire.cdr import (
     aligned,
-    check_header,
     doubles,
     doubles_offset,
+    ENCAPSULATION,
     FRAME_ID,
     MalformedMessageError,
+    not_little_endian,
     padding,
     STAMP,
     STAMP_OFFSET,
@@ -157,7 +158,8 @@ class JointStateReader:
         """Return the stamp, names, positions and velocities of a serialized JointState."""
         if len(data) < FRAME_ID + 4:
             raise MalformedMessageError(f'{len(data)} bytes cannot hold a JointState')
-        check_header(data, 'JointState')
+        if data[:2] != ENCAPSULATION:
+            raise not_little_endian(data, 'JointState')
         sec, nanosec = STAMP.unpack_from(data, STAMP_OFFSET)
         layout = self._layout
         if (layout is not None and layout.matches(data)
@@ -265,7 +267,8 @@ class OdometryReader:
 
     def read(self, data: bytes) -> OdometryMessage:
         """Return the stamp, frames, pose and twist of a serialized Odometry."""
-        check_header(data, 'Odometry')
+        if data[:2] != ENCAPSULATION:
+            raise not_little_endian(data, 'Odometry')
         layout = self._layout
         if layout is None or not layout.matches(data):
             layout = self._layout = _OdometryLayout.of(data)
