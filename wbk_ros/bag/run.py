@@ -91,9 +91,9 @@ class BagRun:
                         connection = copies[record.topic] = self.sink.connection(
                             record.topic, record.msgtype)
                     write(connection, record.log_ns, record.data)
-                malformed = rejected['malformed']
+                malformed = rejected.get('malformed', 0)
                 handlers[record.topic](record)
-                if rejected['malformed'] > malformed:
+                if rejected.get('malformed', 0) > malformed:
                     raise BagDamage(f'{record.topic} at log time {record.log_ns}',
                                     'a message that is not whole CDR of its type')
                 if progress is not None:
