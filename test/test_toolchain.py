@@ -127,6 +127,8 @@ def test_colcon_install_is_found_the_way_ros2_run_finds_it(workspace):
     assert compiled.stdout.startswith(prefix), 'the compiled helper is built by colcon'
     started = sourced(workspace, f'{prefix}/lib/wbk_ros/wbk_demo --help')
     assert started.returncode == 0 and '--with-node' in started.stdout
+    offline = sourced(workspace, f'{prefix}/lib/wbk_ros/wbk_bag --help')
+    assert offline.returncode == 0 and '--report' in offline.stdout
     refused = sourced(workspace, f'{prefix}/lib/wbk_ros/wbk_node --ros-args -p '
                       'reference_frame:=BODY')
     assert refused.returncode == 1 and '"reference_frame"' in refused.stderr
@@ -134,7 +136,7 @@ def test_colcon_install_is_found_the_way_ros2_run_finds_it(workspace):
 
 def test_colcon_test_and_test_result(workspace):
     result = colcon(workspace, 'test', '--packages-select', 'wbk_ros',
-                    '--pytest-args', '-k', 'test_topic_names or test_model')
+                    '--pytest-args', '-k', 'test_pipeline_topic_names or test_model')
     assert result.returncode == 0, result.stdout + result.stderr
     summary = colcon(workspace, 'test-result', '--test-result-base', 'build/wbk_ros')
     assert summary.returncode == 0, summary.stdout
