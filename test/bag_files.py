@@ -45,17 +45,20 @@ def motion(model, count: int, rate_hz: float = 1000.0, seed: int = 0) -> list:
     return messages
 
 
-def write_bag(path: Path, messages: list, storage: str = 'mcap', urdf: str = '') -> Path:
-    """Write (log_ns, topic, bytes) messages, after the URDF on /robot_description if given."""
-    types = {'/odom': 'nav_msgs/msg/Odometry', '/joint_states': 'sensor_msgs/msg/JointState',
-             '/robot_description': 'std_msgs/msg/String'}
+def write_bag(path: Path, messages: list, storage: str = 'mcap', urdf: str = '',
+              namespace: str = '') -> Path:
+    """Write (log_ns, topic, bytes) messages, after the URDF on <ns>/robot_description if given."""
+    types = {f'{namespace}/{name}': kind for name, kind in (
+        ('odom', 'nav_msgs/msg/Odometry'), ('joint_states', 'sensor_msgs/msg/JointState'),
+        ('robot_description', 'std_msgs/msg/String'))}
+    description = f'{namespace}/robot_description'
     plugin = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}[storage]
     with Writer(path, version=Writer.VERSION_LATEST, storage_plugin=plugin) as writer:
         connections = {topic: writer.add_connection(topic, kind, typestore=TYPESTORE)
                        for topic, kind in types.items()
-                       if urdf or topic != '/robot_description'}
+                       if urdf or topic != description}
         if urdf:
-            writer.write(connections['/robot_description'], messages[0][0] - 1,
+            writer.write(connections[description], messages[0][0] - 1,
                          serialize_message(String(data=urdf)))
         for log_ns, topic, data in messages:
             writer.write(connections[topic], log_ns, data)

@@ -220,3 +220,26 @@ def test_the_demo_records_a_bag_wbk_bag_reads(tmp_path):
     stance = [np.frombuffer(data[-48:], dtype='<f8') for _, data in
               topics['/wbk/contact_residual']]
     assert max(np.linalg.norm(row.reshape(2, 3), axis=1).min() for row in stance) < 1e-9
+
+
+def test_publish_rate_ticks_in_log_time(tmp_path):
+    bag = talos_bag(tmp_path, count=100)
+    assert run(bag, '-o', tmp_path / 'out', '-p', 'publish_rate:=100') == 0
+    topics = read_bag(tmp_path / 'out')
+    ticks = [log_ns for log_ns, _ in topics['/wbk/link_poses']]
+    first = topics['/robot_description'][0][0]  # ticks count from the bag's first record
+    assert ticks == [first + 10_000_000 * i for i in range(1, len(ticks) + 1)]
+    assert len(ticks) == 9
+    for tick, (_, data) in zip(ticks, topics['/wbk/link_poses']):
+        newest = max(log_ns for log_ns, _ in topics['/joint_states'] if log_ns <= tick)
+        assert struct.unpack_from('<iI', data, 4) == divmod(newest, 1_000_000_000)
+
+
+def test_a_namespace_moves_inputs_and_outputs(tmp_path):
+    model = RobotModel.from_file(robot_urdf(TALOS))
+    messages = [(log_ns, '/robot1' + topic, data) for log_ns, topic, data in motion(model, 10)]
+    bag = write_bag(tmp_path / 'in', messages, urdf=robot_urdf(TALOS).read_text(),
+                    namespace='/robot1')
+    assert run(bag, '-o', tmp_path / 'out', '--namespace', '/robot1') == 0
+    topics = read_bag(tmp_path / 'out')
+    assert len(topics['/robot1/wbk/link_poses']) == 10 and '/wbk/link_poses' not in topics
