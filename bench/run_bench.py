@@ -27,7 +27,7 @@ os.environ.setdefault('ROS_DOMAIN_ID', str(os.getpid() % 90 + 5))
 from conftest import robot_urdf  # noqa: E402, I100 (after the sys.path set-up)
 import end_to_end  # noqa: E402
 from kinematics_reference import random_state  # noqa: E402
-from messages import joint_state, odometry  # noqa: E402
+from messages import joint_state, joint_values, odometry  # noqa: E402
 import offline  # noqa: E402
 from test_lesson_recursion import Tree  # noqa: E402
 from wbk_ros.core import RobotModel, RobotState, WholeBodyKinematics  # noqa: E402
@@ -64,10 +64,8 @@ def median_us(function, repeat: int = 2000, rounds: int = 5) -> float:
 
 def inputs(model, seed=1):
     q, v = random_state(model, np.random.default_rng(seed))
-    names = list(model.joint_names)
-    positions = np.array([q[model.joint_slots[n].idx_q] for n in names])
-    velocities = np.array([v[model.joint_slots[n].idx_v] for n in names])
-    return q, v, names, positions, velocities
+    names, positions, velocities = joint_values(model, q, v)
+    return q, v, names, np.array(positions), np.array(velocities)
 
 
 def floor_us(model, q, v, contacts) -> float:

@@ -6,7 +6,7 @@ import math
 from conftest import DEMO_URDF, robot_urdf, TALOS
 from geometry_msgs.msg import TwistStamped
 from kinematics_reference import random_state
-from messages import joint_state, odometry, stamp
+from messages import joint_state, joint_state_of, odometry, stamp
 import numpy as np
 import pinocchio as pin
 from pinocchio.utils import zero
@@ -36,11 +36,8 @@ def talos_harness(request):
 
 def talos_inputs(talos, seed=1, at=2.5):
     q, v = random_state(talos, np.random.default_rng(seed))
-    names = list(talos.joint_names)
-    positions = [q[talos.joint_slots[n].idx_q] for n in names]
-    velocities = [v[talos.joint_slots[n].idx_v] for n in names]
     odom = odometry(q[:7], v[:6], 'base_link', at)
-    return q, v, odom, joint_state(names, positions, velocities, at)
+    return q, v, odom, joint_state_of(talos, q, v, at)
 
 
 def reference_frame_velocity(model, q, v, frame):

@@ -10,7 +10,7 @@ import time
 from conftest import DEMO_URDF, robot_urdf
 from geometry_msgs.msg import PoseArray
 from kinematics_reference import expected_twists, placement, random_state
-from messages import joint_state, odometry
+from messages import joint_state_of, odometry
 from nav_msgs.msg import Odometry
 import numpy as np
 import pinocchio as pin
@@ -76,9 +76,7 @@ def test_anymal_from_the_console_script_poses_and_foot_residuals():
     """Run the node on ANYmal C, whose links and joints share names (LF_HAA), end to end."""
     model = RobotModel.from_file(robot_urdf(ANYMAL_C))
     q, v = random_state(model, np.random.default_rng(4))
-    names = list(model.joint_names)
-    joints = joint_state(names, [q[model.joint_slots[n].idx_q] for n in names],
-                         [v[model.joint_slots[n].idx_v] for n in names], at=3.0)
+    joints = joint_state_of(model, q, v, at=3.0)
     odom = odometry(q[:7], v[:6], model.root_link, at=3.0)
     process = subprocess.Popen(
         [WBK_NODE, '--ros-args', '-p', f'urdf_path:={robot_urdf(ANYMAL_C)}',

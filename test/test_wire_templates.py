@@ -12,7 +12,7 @@ import logging
 from geometry_msgs.msg import PointStamped, PoseArray, TwistStamped, Vector3Stamped
 from hypothesis import given, settings, strategies as st
 from kinematics_reference import random_state
-from messages import joint_state, odometry
+from messages import joint_state_of, odometry
 import numpy as np
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
@@ -148,11 +148,9 @@ def test_every_output_is_rclpy_serialization_of_the_same_message(talos, referenc
         'publish_jacobians': True}), sink, lambda: 0, ThrottledLog(logging.getLogger('test')))
     processor.use_model(talos)
     q, v = random_state(talos, np.random.default_rng(5))
-    names = list(talos.joint_names)
     processor.on_odometry(serialize_message(
         odometry(q[:7], v[:6], 'base_link', 3.25, frame='map')), 0)
-    msg = joint_state(names, [q[talos.joint_slots[n].idx_q] for n in names],
-                      [v[talos.joint_slots[n].idx_v] for n in names], 3.25)
+    msg = joint_state_of(talos, q, v, 3.25)
     processor.on_joint_state(serialize_message(msg), 0)
     k = WholeBodyKinematics(talos, contact_frames=contacts,
                             reference_frame=reference_frame).update(q, v)
