@@ -42,26 +42,31 @@ def cpu_seconds(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / CLOCK_TICKS
 
 
-def target_command(kind: str, executor: str, urdf: Path, contacts: list, poses: int) -> list:
-    """Command of the process under test: 'node', 'relay' or 'raw relay'."""
+def target_command(kind: str, executor: str, urdf: Path, contacts: list, poses: int,
+                   parameters: dict) -> list:
+    """Command of the process under test: 'node' (with `parameters`), 'relay' or 'raw relay'."""
     if kind in ('relay', 'raw relay'):
         return [sys.executable, str(HERE / 'relay.py'), '--executor', executor,
                 '--poses', str(poses), *(['--raw'] if kind == 'raw relay' else [])]
     return [str(Path(sys.executable).parent / 'wbk_node'), '--executor', executor,
             '--ros-args', '-p', f'urdf_path:={urdf}',
-            '-p', f'contact_frames:=[{", ".join(contacts)}]']
+            '-p', f'contact_frames:=[{", ".join(contacts)}]',
+            *(argument for name, value in parameters.items()
+              for argument in ('-p', f'{name}:={str(value).lower()}'))]
 
 
 class Driver:
     """Publishes the inputs on a fixed schedule and records the latency of every output."""
 
-    def __init__(self, names: list, positions: list, velocities: list, odom: Odometry):
+    def __init__(self, names: list, positions: list, velocities: list, odom: Odometry,
+                 efforts: list = ()):
         self.context = Context()
         rclpy.init(context=self.context)
         self.node = rclpy.create_node('driver', context=self.context)
         self.pub_joints = self.node.create_publisher(JointState, 'joint_states', 10)
         self.pub_odom = self.node.create_publisher(Odometry, 'odom', 10)
-        self.joints = JointState(name=names, position=positions, velocity=velocities)
+        self.joints = JointState(name=names, position=positions, velocity=velocities,
+                                 effort=list(efforts))
         self.odom = odom
         self.received = []
         self.node.create_subscription(PoseArray, 'wbk/link_poses', self._on_poses,
@@ -121,9 +126,10 @@ class Driver:
 
 
 def run(kind: str, executor: str, driver_inputs: tuple, urdf: Path, contacts: list,
-        poses: int, seconds: float) -> dict:
+        poses: int, seconds: float, parameters: dict = None) -> dict:
     """Start the target process, drive it, and return the figures of the measured window."""
-    target = subprocess.Popen(target_command(kind, executor, urdf, contacts, poses),
+    target = subprocess.Popen(target_command(kind, executor, urdf, contacts, poses,
+                                             parameters or {}),
                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     driver = Driver(*driver_inputs)
     try:

@@ -82,6 +82,38 @@ def floor_us(model, q, v, contacts) -> float:
     return median_us(run)
 
 
+def contacts_floor_us(model, q, v, contacts) -> float:
+    """Time the contact-detection floor: the same FK and Jacobians, plus the RNEA term."""
+    pin_model, data = model.pin_model, model.pin_model.createData()
+    ids = [model.frame_id(c) for c in contacts]
+    frame = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+    def run():
+        pin.forwardKinematics(pin_model, data, q, v)
+        pin.updateFramePlacements(pin_model, data)
+        pin.computeJointJacobians(pin_model, data)
+        for i in ids:
+            pin.getFrameJacobian(pin_model, data, i, frame) @ v
+        pin.nonLinearEffects(pin_model, data, q, v)
+    return median_us(run)
+
+
+def efforts_of(model, q, v, names, contacts) -> list:
+    """Joint efforts of the robot standing on `contacts`, half its weight on each, by name."""
+    pin_model, data = model.pin_model, model.pin_model.createData()
+    tau = pin.rnea(pin_model, data, q, v, np.zeros(model.nv))
+    weight = pin.computeTotalMass(pin_model) * 9.81
+    for contact in contacts:
+        jacobian = pin.computeFrameJacobian(pin_model, data, q, model.frame_id(contact),
+                                            pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        tau -= jacobian[:3].T @ np.array([0.0, 0.0, weight / len(contacts)])
+    return [float(tau[model.joint_slots[name].idx_v]) for name in names]
+
+
+CONTACT_DETECTION = {'contact_detection': 'effort', 'publish_leg_odometry': True}
+"""The contact-detection row's settings: stance from efforts, and leg odometry."""
+
+
 def core_us(model, q, v, names, positions, velocities, contacts) -> float:
     """Core update from a JointState as rclpy delivers it; the base comes from odometry once."""
     state = RobotState(model)
@@ -113,19 +145,23 @@ def seed_us(model, q, v, contacts, tree) -> tuple:
     return median_us(run, repeat=30)
 
 
-def node_us(model_path, q, v, names, positions, velocities, contacts, updates: int) -> tuple:
+def node_us(model_path, q, v, names, positions, velocities, contacts, updates: int,
+            parameters: dict = None, efforts: list = ()) -> tuple:
     """Node update per call of the JointState callback, and RSS growth over many updates."""
     import rclpy
     from rclpy.serialization import serialize_message
     from rclpy.parameter import Parameter
     from wbk_ros.node import WbkNode
     rclpy.init()
-    node = WbkNode(parameter_overrides=[Parameter('urdf_path', value=str(model_path)),
-                                        Parameter('contact_frames', value=contacts)])
+    node = WbkNode(parameter_overrides=[
+        Parameter('urdf_path', value=str(model_path)), Parameter('contact_frames', value=contacts),
+        *(Parameter(name, value=value) for name, value in (parameters or {}).items())])
     callbacks = {s.topic_name: s.callback for s in node.subscriptions}
     on_joint_state = callbacks['/joint_states']
     callbacks['/odom'](serialize_message(odometry(q[:7], v[:6], 'base_link')))
-    msg = serialize_message(joint_state(names, positions, velocities))
+    message = joint_state(names, positions, velocities)
+    message.effort = list(efforts)
+    msg = serialize_message(message)
     per_update = median_us(lambda: on_joint_state(msg))
     for _ in range(1000):
         on_joint_state(msg)
@@ -136,6 +172,17 @@ def node_us(model_path, q, v, names, positions, velocities, contacts, updates: i
     node.destroy_node()
     rclpy.shutdown()
     return per_update, growth
+
+
+def contacts_row() -> dict:
+    """Node update on Talos with stance from efforts and leg odometry, against its own floor."""
+    path, _, contacts = ROBOTS['talos']
+    model = RobotModel.from_file(robot_urdf(path))
+    q, v, names, positions, velocities = inputs(model)
+    floor = contacts_floor_us(model, q, v, contacts[:2])
+    node, _ = node_us(robot_urdf(path), q, v, names, positions, velocities, contacts[:2], 2_000,
+                      CONTACT_DETECTION, efforts_of(model, q, v, names, contacts[:2]))
+    return {'floor_us': floor, 'node_us': node, 'node/floor': node / floor}
 
 
 def rss_mb() -> float:
@@ -198,21 +245,28 @@ the machine does not fall on one of them alone."""
 
 
 def end_to_end_stage(seconds: float = END_TO_END_SECONDS) -> dict:
-    """Stage 5 on Talos, 2 contacts: node and relay under both executors, the raw relay once."""
+    """
+    Stage 5 on Talos, 2 contacts: node and relay under both executors, the raw relay once.
+
+    The contact-detection setting runs beside the default one, against a relay of the same
+    joint states (efforts included).
+    """
     from wbk_ros.node.executors import DEFAULT_EXECUTOR
     path, _, contacts = ROBOTS['talos']
     model = RobotModel.from_file(robot_urdf(path))
     q, v, names, positions, velocities = inputs(model)
-    driver_inputs = (list(names), positions.tolist(), velocities.tolist(),
-                     odometry(q[:7], v[:6], 'base_link'))
-    runs = [(kind, DEFAULT_EXECUTOR) for kind in ('relay', 'node')] * DEFAULT_ROUNDS
-    runs.append(('raw relay', DEFAULT_EXECUTOR))
-    runs += [(kind, 'single') for kind in ('relay', 'node') if DEFAULT_EXECUTOR != 'single']
+    efforts = efforts_of(model, q, v, names, contacts[:2])
+    runs = [(kind, DEFAULT_EXECUTOR, '') for kind in ('relay', 'node')] * DEFAULT_ROUNDS
+    runs.append(('raw relay', DEFAULT_EXECUTOR, ''))
+    runs += [(kind, 'single', '') for kind in ('relay', 'node') if DEFAULT_EXECUTOR != 'single']
+    runs += [(kind, DEFAULT_EXECUTOR, ' effort') for kind in ('relay', 'node')]
     rounds: dict = {}
-    for kind, executor in runs:
-        rounds.setdefault(f'{kind} {executor}', []).append(end_to_end.run(
+    for kind, executor, setting in runs:
+        driver_inputs = (list(names), positions.tolist(), velocities.tolist(),
+                         odometry(q[:7], v[:6], 'base_link'), efforts if setting else [])
+        rounds.setdefault(f'{kind} {executor}{setting}', []).append(end_to_end.run(
             kind, executor, driver_inputs, robot_urdf(path), contacts[:2],
-            len(model.link_names), seconds))
+            len(model.link_names), seconds, CONTACT_DETECTION if setting else {}))
     return {name: over_rounds(runs) for name, runs in rounds.items()}
 
 
@@ -236,7 +290,7 @@ def print_end_to_end(result: dict) -> None:
     print(f'{"end to end, 1 kHz":<18}{"p50 us":>9}{"p99 us":>9}{"rate Hz":>9}{"lost":>6}'
           f'{"CPU %":>7}{"p50/relay":>11}{"CPU/relay":>11}')
     for name, row in result.items():
-        relay = result['relay ' + name.split()[-1]]
+        relay = result['relay ' + name.split(' ', 1)[-1].replace('relay ', '')]
         print(f'{name:<18}{row["p50_us"]:>9.0f}{row["p99_us"]:>9.0f}{row["rate_hz"]:>9.1f}'
               f'{row["lost"]:>6}{row["cpu_percent"]:>7.1f}'
               f'{row["p50_us"] / relay["p50_us"]:>11.2f}'
@@ -271,6 +325,7 @@ def main() -> int:
                 entry['rss_growth_mb_100k'] = growth
             report[f'{robot} {count} contacts'] = entry
             rows.append((f'{robot} {count}c', floor, core, node, seed))
+    report['talos 2 contacts, effort + leg odometry'] = contacts_row()
     report['end_to_end'] = end_to_end_stage()
     report['offline'] = offline.run(OFFLINE_SECONDS)
     report['scaling_us_per_link'] = scaling(rng)
@@ -285,6 +340,10 @@ def main() -> int:
     print('scaling, core us per link: ' + '  '.join(f'{k}: {v:.2f}' for k, v in per_link.items())
           + f'   600/100 = {ratio}   peak RSS {report["scaling_peak_rss_gb"]:.1f} GB '
           "(Pinocchio's Data grows as links^3)")
+    row = report['talos 2 contacts, effort + leg odometry']
+    print(f'talos 2c, contact_detection effort + leg odometry: floor (FK, Jacobians, RNEA) '
+          f'{row["floor_us"]:.1f} us, node {row["node_us"]:.1f} us, '
+          f'node/floor {row["node/floor"]:.2f}')
     print_end_to_end(report['end_to_end'])
     offline.print_result(report['offline'])
     print(f'node RSS growth over 100k updates (talos, 2 contacts): '

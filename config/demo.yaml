@@ -5,3 +5,5 @@ wbk:
     contact_model: point
     reference_frame: LOCAL_WORLD_ALIGNED
     slip_threshold: 0.05
+    contact_detection: wrench
+    publish_leg_odometry: true

@@ -37,6 +37,10 @@ def output_types(contacts) -> dict:
     return types
 
 
+LATCHED_TOPICS = {f'/wbk/{output.topic[2:]}' for output in outputs.FIXED_OUTPUTS
+                  if output.latched}
+
+
 def node_outputs(urdf: Path, contacts, messages, parameters: dict) -> dict:
     """Feed the messages to wbk_node in process, in order; return {topic: [bytes, ...]}."""
     h = Harness({'urdf_path': str(urdf), 'contact_frames': contacts, **parameters})
@@ -44,7 +48,7 @@ def node_outputs(urdf: Path, contacts, messages, parameters: dict) -> dict:
         received = {}
         for topic, msg_type in output_types(contacts).items():
             received[topic] = []
-            qos = LATCHED if topic.endswith('link_names') else QoSProfile(depth=10000)
+            qos = LATCHED if topic in LATCHED_TOPICS else QoSProfile(depth=10000)
             h.tester.create_subscription(msg_type, topic, received[topic].append, qos, raw=True)
         assert h.connected()
         publishers = {'/odom': h.pub_odom, '/joint_states': h.pub_joints}
@@ -80,7 +84,7 @@ def test_every_output_is_the_bytes_the_node_publishes(tmp_path, robot, storage):
     joint_log_times = [log_ns for log_ns, topic, _ in messages if topic == '/joint_states']
     for topic in output_types(contacts):
         assert [data for _, data in out[topic]] == expected[topic], topic
-        if not topic.endswith('link_names'):
+        if topic not in LATCHED_TOPICS:
             assert [log_ns for log_ns, _ in out[topic]] == joint_log_times, topic
     for topic in ('/joint_states', '/odom', '/robot_description'):
         copied = [(log_ns, data) for log_ns, t, data in messages if t == topic]

@@ -9,7 +9,7 @@ import pytest
 from rclpy.serialization import serialize_message
 from recording_sink import RecordingSink
 from wbk_ros.core import RobotModel
-from wbk_ros.pipeline.config import config_from_values
+from wbk_ros.pipeline.config import config_from_values, config_values
 from wbk_ros.pipeline.diagnostics import take_snapshot, WARN
 from wbk_ros.pipeline.logs import ThrottledLog
 from wbk_ros.pipeline.processor import InputProcessor
@@ -158,6 +158,4 @@ def test_the_world_frame_follows_its_parameter_on_either_base(floating):
 
 
 def vars_of(config) -> dict:
-    values = dict(vars(config))
-    values['contact_model'] = config.contact_model.name.lower()
-    return values
+    return config_values(config)

@@ -129,7 +129,7 @@ def test_every_truncation_is_refused_as_malformed(msg, read):
             read(data[:end])
         except MalformedMessageError:
             refused += 1
-    unread = 8 if isinstance(msg, JointState) else 0  # the effort count and final padding
+    unread = 4 if isinstance(msg, JointState) else 0  # the final padding rmw adds
     assert refused == len(data) - unread
 
 

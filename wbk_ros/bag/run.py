@@ -16,14 +16,16 @@ from std_msgs.msg import String
 from wbk_ros.bag import parameters, report
 from wbk_ros.bag.reader import BagDamage, BagError, open_bag, Record
 from wbk_ros.bag.sink import BagSink, resolve
-from wbk_ros.core import ConfigError, FrameError, ModelError, RobotModel
+from wbk_ros.core import ConfigError, ContactDetection, FrameError, ModelError, RobotModel
 from wbk_ros.pipeline.config import Config, config_from_values
 from wbk_ros.pipeline.logs import ThrottledLog
 from wbk_ros.pipeline.processor import InputProcessor
+from wbk_ros.pipeline.topic_names import wrench_topic
 
 STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
 INPUT_TYPES = {'joint_states': 'sensor_msgs/msg/JointState', 'odom': 'nav_msgs/msg/Odometry',
                'robot_description': 'std_msgs/msg/String'}
+WRENCH_TYPE = 'geometry_msgs/msg/WrenchStamped'
 PROGRESS_MIN_SECONDS = 5.0
 """Bags shorter than this [s of log time] get no progress bar."""
 
@@ -40,6 +42,8 @@ class BagRun:
         self.bag = bag
         self.topics = topics
         """Role (joint_states, odom, robot_description) -> topic read for it."""
+        self.wrenches = _wrench_topics(options, config, bag.topics())
+        """Wrench topic -> its contact frame, under wrench detection."""
         self.writer = Writer(output_path(options), version=Writer.VERSION_LATEST,
                              storage_plugin=STORAGES[options.storage])
         self.writer.open()
@@ -76,6 +80,8 @@ class BagRun:
         handlers = {self.topics['joint_states']: self._joint_state,
                     self.topics['odom']: self._odometry,
                     self.topics['robot_description']: self._description}
+        for topic, frame in self.wrenches.items():
+            handlers[topic] = self._wrench_handler(frame)
         copies = {} if not self.options.no_copy_inputs else None
         rejected, write, at = self.processor.health.rejected, self.sink.write, self.sink.at
         tick = self._tick_rate if self.processor.config.publish_rate > 0 else None
@@ -114,6 +120,10 @@ class BagRun:
     def _odometry(self, record: Record) -> None:
         self.processor.on_odometry(record.data, record.log_ns)
 
+    def _wrench_handler(self, frame: str):
+        on_wrench = self.processor.on_wrench
+        return lambda record: on_wrench(frame, record.data, record.log_ns)
+
     def _description(self, record: Record) -> None:
         if self.processor.config.robot_description or self.processor.config.urdf_path:
             return
@@ -146,7 +156,7 @@ class BagRun:
                             encoder.com_velocity_values)
 
     def _progress(self):
-        total, seconds = self.bag.message_count(set(self.topics.values()))
+        total, seconds = self.bag.message_count({*self.topics.values(), *self.wrenches})
         if self.options.quiet or not sys.stderr.isatty() or seconds < PROGRESS_MIN_SECONDS:
             return None
         from tqdm import tqdm
@@ -208,6 +218,23 @@ def _input_topics(options: argparse.Namespace, config: Config, available: dict) 
             raise Refused(f'topic "{topic}" holds {available[topic]}, which wbk_bag cannot read '
                           f'as {role} ({INPUT_TYPES[role]})')
     return topics
+
+
+def _wrench_topics(options: argparse.Namespace, config: Config, available: dict) -> dict:
+    """Return {topic: contact frame} of the wrenches read; a contact without one stays unknown."""
+    if config.contact_detection is not ContactDetection.WRENCH:
+        return {}
+    topics = {resolve(wrench_topic(frame), options.namespace, 'wbk'): frame
+              for frame in config.contact_frames}
+    for topic in topics:
+        if topic in available and available[topic] != WRENCH_TYPE:
+            raise Refused(f'topic "{topic}" holds {available[topic]}, which wbk_bag cannot read '
+                          f'as a contact wrench ({WRENCH_TYPE})')
+    missing = [topic for topic in topics if topic not in available]
+    if missing:
+        logging.getLogger('wbk_bag').warning(
+            'the bag has no wrench on %s: those contacts stay unknown', ', '.join(missing))
+    return {topic: frame for topic, frame in topics.items() if topic in available}
 
 
 def _model(config: Config, topics: dict, available: dict) -> Optional[RobotModel]:

@@ -25,11 +25,18 @@ from wbk_ros.core.errors import (
 )
 from wbk_ros.core.kinematics import Kinematics, WholeBodyKinematics
 from wbk_ros.core.model import RobotModel
-from wbk_ros.core.reference_frames import ContactModel, parse_contact_model, parse_reference_frame
+from wbk_ros.core.reference_frames import (
+    ContactDetection,
+    ContactModel,
+    parse_contact_detection,
+    parse_contact_model,
+    parse_reference_frame,
+)
 from wbk_ros.core.state import JointUpdate, RobotState
 
 __all__ = [
     'ConfigError',
+    'ContactDetection',
     'ContactModel',
     'DuplicateNameError',
     'FrameError',
@@ -49,6 +56,7 @@ __all__ = [
     'WbkError',
     'WholeBodyKinematics',
     'ZeroQuaternionError',
+    'parse_contact_detection',
     'parse_contact_model',
     'parse_reference_frame',
 ]

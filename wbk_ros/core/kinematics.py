@@ -62,8 +62,12 @@ class WholeBodyKinematics:
             ('poses', self._pose_reader.poses), ('velocities', self._velocities),
             ('residual', self._residual), ('com', self._com[0]), ('com_velocity', self._com[1]))}
         """Read-only views handed out by Kinematics, made once."""
+        self._q = np.zeros(model.pin_model.nq)
+        """The configuration of the last update (Pinocchio's full one where mimics are driven)."""
         self._generation = 0
-        self._poses_generation = self._com_generation = -1
+        self._poses_generation = self._com_generation = self._aligned_generation = -1
+        self._aligned: list = []
+        """The contact Jacobians in LOCAL_WORLD_ALIGNED, when the reference frame is another."""
 
     @property
     def contact_rows(self) -> int:
@@ -74,7 +78,8 @@ class WholeBodyKinematics:
         """Compute the kinematics of configuration q and, if given, velocity v."""
         model, data, frame = self.model.pin_model, self.data, self.reference_frame
         coupling = self._coupling
-        pin.computeJointJacobians(model, data, q if coupling is None else coupling.expand_q(q))
+        self._q[:] = q if coupling is None else coupling.expand_q(q)
+        pin.computeJointJacobians(model, data, self._q)
         pin.updateFramePlacements(model, data)
         jacobians = self._jacobians
         for k, frame_id in enumerate(self._contact_ids):
@@ -93,6 +98,27 @@ class WholeBodyKinematics:
     def _independent(self, jacobian: np.ndarray) -> np.ndarray:
         """Return a Jacobian in the independent joints: followers' columns folded into leaders'."""
         return jacobian if self._coupling is None else jacobian.dot(self._coupling.fold)
+
+    def _aligned_jacobians(self, generation: int) -> list:
+        """Contact Jacobians in LOCAL_WORLD_ALIGNED: the update's own, or computed once."""
+        if self.reference_frame == pin.ReferenceFrame.LOCAL_WORLD_ALIGNED:
+            return self._jacobians
+        if self._aligned_generation != generation:
+            model, data = self.model.pin_model, self.data
+            self._aligned = [self._independent(pin.getFrameJacobian(
+                model, data, frame_id, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED))
+                for frame_id in self._contact_ids]
+            self._aligned_generation = generation
+        return self._aligned
+
+    def _nonlinear_effects(self, with_velocity: bool) -> np.ndarray:
+        """h(q, v) [N m, N]: gravity and velocity terms, in the independent joints."""
+        model, coupling = self.model.pin_model, self._coupling
+        v = self._v if with_velocity else np.zeros(self.model.nv)
+        if coupling is None:
+            return pin.nonLinearEffects(model, self.data, self._q, v)
+        effects = pin.nonLinearEffects(model, self.data, self._q, coupling.expand_v(v))
+        return coupling.fold.T.dot(effects)
 
     def _link_poses(self, generation: int, out: Optional[np.ndarray] = None) -> np.ndarray:
         """Poses of this generation: into `out` if given, else into the buffer read once."""
@@ -169,6 +195,18 @@ class Kinematics:
         if not owner._jacobians:
             return np.zeros((0, owner.model.nv))
         return np.vstack([jacobian[:rows] for jacobian in owner._jacobians])
+
+    def aligned_contact_jacobians(self) -> list:
+        """Each contact frame's 6 x nv Jacobian in LOCAL_WORLD_ALIGNED (read-only use)."""
+        return self._check()._aligned_jacobians(self._generation)
+
+    def frame_rotation(self, frame_id: int) -> np.ndarray:
+        """World rotation of the frame with Pinocchio index `frame_id` (a copy)."""
+        return self._check().data.oMf[frame_id].rotation.copy()
+
+    def nonlinear_effects(self) -> np.ndarray:
+        """h(q, v) = C(q, v) v + g(q), in v's layout; velocity terms zero without velocities."""
+        return self._check()._nonlinear_effects(self.has_velocity)
 
     def contact_residual(self) -> np.ndarray:
         """Stacked J_c v: each contact frame's velocity, zero under rigid contact."""

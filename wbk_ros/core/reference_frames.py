@@ -1,6 +1,6 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Names of Jacobian reference frames and contact models, parsed from configuration strings."""
+"""Names of reference frames, contact models and detections, parsed from configuration strings."""
 
 import enum
 
@@ -27,6 +27,28 @@ class ContactModel(enum.Enum):
     def rows(self) -> int:
         """Constraint rows per contact."""
         return self.value
+
+
+class ContactDetection(enum.Enum):
+    """Where a contact's stance comes from."""
+
+    FIXED = 'fixed'
+    """Every contact frame is in contact, always."""
+    WRENCH = 'wrench'
+    """The normal force of a measured wrench (a foot force-torque sensor), per contact."""
+    EFFORT = 'effort'
+    """Contact forces estimated from the joint efforts, quasi-statically."""
+
+
+def parse_contact_detection(name: 'str | ContactDetection') -> ContactDetection:
+    """Return the contact detection called `name` ("fixed", "wrench" or "effort")."""
+    if isinstance(name, ContactDetection):
+        return name
+    try:
+        return ContactDetection(str(name).lower())
+    except ValueError:
+        raise ConfigError(f'contact detection {name!r} is not one of fixed, wrench, effort'
+                          ) from None
 
 
 def parse_reference_frame(name: 'str | pin.ReferenceFrame') -> pin.ReferenceFrame:

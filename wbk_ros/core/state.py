@@ -80,12 +80,16 @@ class RobotState:
         self.model = model
         self.q = model.neutral()
         self.v = np.zeros(model.nv)
+        self.tau = np.zeros(model.nv)
+        """Joint efforts [N m or N] in v's layout (the base rows stay 0), when given."""
         self._slot_names = model.joint_names
         self._slot_index = {name: i for i, name in enumerate(self._slot_names)}
         self._position_known = np.zeros(len(self._slot_names), dtype=bool)
         self._velocity_known = np.zeros(len(self._slot_names), dtype=bool)
         self._joints_complete = not self._slot_names
         self._velocities_complete = not self._slot_names
+        self._effort_known = np.zeros(len(self._slot_names), dtype=bool)
+        self._efforts_complete = not self._slot_names
         self._mimic = frozenset(model.mimic_joint_names)
         self._layouts: dict = {}
         self._last_layout: tuple = (None, None)
@@ -125,6 +129,21 @@ class RobotState:
         return self._joints_complete
 
     @property
+    def joint_velocities_complete(self) -> bool:
+        """Every movable joint's latest input carried a velocity (the base aside)."""
+        return self._velocities_complete
+
+    @property
+    def efforts_complete(self) -> bool:
+        """Every movable joint's latest input carried an effort."""
+        return self._efforts_complete
+
+    @property
+    def base_from_root(self) -> np.ndarray:
+        """6 x 6 motion transform of a twist from the root joint frame to `base_frame`."""
+        return self._base_M_root.action
+
+    @property
     def has_velocity(self) -> bool:
         """Tell whether every joint's latest input carried a velocity and the base is known."""
         return self.base_known and self._velocities_complete
@@ -154,10 +173,12 @@ class RobotState:
         self.base_known = True
 
     def set_joints(self, names: Sequence[str], positions: Sequence[float] = (),
-                   velocities: Sequence[float] = ()) -> JointUpdate:
+                   velocities: Sequence[float] = (),
+                   efforts: Optional[Sequence[float]] = None) -> JointUpdate:
         """
         Merge joint positions [rad or m] and velocities by name; empty arrays are absent.
 
+        Efforts are merged too where given (None: not looked at, as when nothing uses them).
         Continuous joints enter q as (cos, sin); mimic joints are ignored (they follow their
         leader). The whole message is refused, changing nothing, if any array is malformed, a
         name is given twice, or no name is a joint the model drives (a model without joints
@@ -170,6 +191,8 @@ class RobotState:
                 layout.update.unknown)
         pos = _values(positions, layout.size, 'position')
         vel = _values(velocities, layout.size, 'velocity')
+        if efforts is not None:
+            self._set_efforts(layout, _values(efforts, layout.size, 'effort'))
         q = self.q
         if pos is not None:
             q[layout.q_scalar] = layout.msg_scalar(pos)
@@ -189,6 +212,16 @@ class RobotState:
             self._velocity_known[layout.slots] = False
             self._velocities_complete = False
         return layout.update
+
+    def _set_efforts(self, layout: _NameLayout, efforts: Optional[Sequence[float]]) -> None:
+        if efforts is None:
+            self._effort_known[layout.slots] = False
+            self._efforts_complete = False
+            return
+        self.tau[layout.v_all] = layout.msg_all(efforts)
+        if not self._efforts_complete:
+            self._effort_known[layout.slots] = True
+            self._efforts_complete = bool(np.logical_and.reduce(self._effort_known))
 
     def _layout(self, names: Sequence[str]) -> _NameLayout:
         if names is self._last_layout[0]:

@@ -5,10 +5,13 @@ Stepping in place for the demo humanoid, kinematically consistent with a planted
 
 Joint motion is scripted; the base follows from the stance sole: its pose from the sole's fixed
 world pose and the leg's forward kinematics, its twist from J_c v = 0 solved for the base block.
+The stance sole carries the body weight, the swing sole a trace of it; the joint efforts are the
+quasi-static ones of that support. A slide (`slip_step`) moves the stance sole for one step.
 """
 
 from dataclasses import dataclass
 import math
+from typing import Optional
 
 import numpy as np
 import pinocchio as pin
@@ -27,6 +30,11 @@ NOMINAL_PITCH = (-0.3, 0.6, -0.3)
 """Hip pitch, knee, ankle pitch [rad] of a leg at rest."""
 HEAD_RATE = 0.5
 """Head yaw rate [rad/s]; the head is on a continuous joint and turns without end."""
+SWING_LOAD = 0.01
+"""Share of the body weight a swing sole's sensor reads (noise, cable drag)."""
+SLIDE_SPEED = 0.3
+"""Speed [m/s] along world x of a stance sole that slides."""
+GRAVITY = 9.81
 
 
 @dataclass(frozen=True)
@@ -41,13 +49,20 @@ class GaitSample:
     """Twist of base_link expressed in base_link: [vx vy vz wx wy wz]."""
     stance: str
     """Side of the planted foot: 'l' or 'r'."""
+    sole_forces: dict
+    """Side -> force [N] on the robot at that sole, in the sole's frame."""
+    joint_efforts: np.ndarray
+    """Quasi-static joint efforts of that support, in joint_names order."""
 
 
 class SteppingGait:
     """Stepping in place: `sample(t)` gives joints and a base consistent with the stance sole."""
 
-    def __init__(self, model: RobotModel):
+    def __init__(self, model: RobotModel, slip_step: Optional[int] = None):
         self.model = model
+        self.slip_step = slip_step
+        """The step (0, 1, ...) during which the stance sole slides; None: it never does."""
+        self.weight = pin.computeTotalMass(model.pin_model) * GRAVITY
         self.joint_names = model.joint_names
         self._data = model.pin_model.createData()
         self._state = RobotState(model)
@@ -65,12 +80,49 @@ class SteppingGait:
         stance = 'l' if int(t // STEP_PERIOD) % 2 == 0 else 'r'
         joint_q, joint_v = self._joints(t)
         base_M_sole = self._base_M_soles(joint_q)[stance]
-        world_M_base = self._world_M_sole[stance] * base_M_sole.inverse()
+        offset, speed = self._slide(t)
+        world_M_sole = self._world_M_sole[stance]
+        world_M_sole = pin.SE3(world_M_sole.rotation, world_M_sole.translation + offset)
+        world_M_base = world_M_sole * base_M_sole.inverse()
         q = np.concatenate([pin.SE3ToXYZQUAT(world_M_base), self._to_q(joint_q)])
         model, data, sole = self.model.pin_model, self._data, self._sole_ids[stance]
         jacobian = pin.computeFrameJacobian(model, data, q, sole, pin.ReferenceFrame.LOCAL)
-        base_twist = -np.linalg.solve(jacobian[:, :6], jacobian[:, 6:] @ joint_v)
-        return GaitSample(joint_q, joint_v, q[:7].copy(), base_twist, stance)
+        sole_twist = np.concatenate([world_M_sole.rotation.T @ speed, np.zeros(3)])
+        base_twist = np.linalg.solve(jacobian[:, :6], sole_twist - jacobian[:, 6:] @ joint_v)
+        v = np.concatenate([base_twist, joint_v])
+        forces, efforts = self._support(q, v, stance)
+        return GaitSample(joint_q, joint_v, q[:7].copy(), base_twist, stance, forces, efforts)
+
+    def _slide(self, t: float) -> tuple:
+        """World offset [m] of the soles slid so far, and the stance sole's velocity [m/s]."""
+        if self.slip_step is None:
+            return np.zeros(3), np.zeros(3)
+        sliding = min(max(t - self.slip_step * STEP_PERIOD, 0.0), STEP_PERIOD)
+        moving = 0.0 < sliding < STEP_PERIOD
+        return (np.array([SLIDE_SPEED * sliding, 0.0, 0.0]),
+                np.array([SLIDE_SPEED if moving else 0.0, 0.0, 0.0]))
+
+    def _support(self, q: np.ndarray, v: np.ndarray, stance: str) -> tuple:
+        """
+        Sole forces and the quasi-static efforts `tau = h(q, v) - sum J_i^T f_i` they imply.
+
+        The body weight pushes up on the stance sole, a trace of it on the swing sole; the
+        world-vertical forces are given to the sensors in their sole frames.
+        """
+        model, data = self.model.pin_model, self._data
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        tau = pin.nonLinearEffects(model, data, q, v)
+        forces = {}
+        for side, frame_id in self._sole_ids.items():
+            load = self.weight * (1.0 if side == stance else SWING_LOAD)
+            jacobian = pin.getFrameJacobian(model, data, frame_id,
+                                            pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+            tau -= jacobian[:3].T @ np.array([0.0, 0.0, load])
+            forces[side] = data.oMf[frame_id].rotation.T @ np.array([0.0, 0.0, load])
+        efforts = np.array([tau[self.model.joint_slots[name].idx_v]
+                            for name in self.joint_names])
+        return forces, efforts
 
     def _joints(self, t: float) -> tuple:
         """Joint positions and velocities by the scripted pattern, in joint_names order."""

@@ -17,6 +17,9 @@ from wbk_ros.demo.source import DemoSource
 from wbk_ros.demo.status import StatusMonitor
 from wbk_ros.resources import config_file
 
+SLIP_STEP = 2
+"""The step whose stance sole slides under --slip (from 1.6 s to 2.4 s)."""
+
 
 def parse_args(argv: list) -> argparse.Namespace:
     parser = argparse.ArgumentParser(prog='wbk_demo', description=__doc__)
@@ -25,16 +28,21 @@ def parse_args(argv: list) -> argparse.Namespace:
     parser.add_argument('--with-node', action='store_true',
                         help='also start wbk_node on the demo robot, in its own process')
     parser.add_argument('--no-status', action='store_true', help='print no live status line')
+    parser.add_argument('--detection', choices=('wrench', 'effort', 'fixed'), default='wrench',
+                        help="the node's contact_detection (with --with-node)")
+    parser.add_argument('--slip', action='store_true',
+                        help=f'the stance sole slides during step {SLIP_STEP + 1}')
     parser.add_argument('--record', type=Path, metavar='BAG',
                         help='write the motion as a rosbag2 bag (--duration s, default 10) '
                              'instead of publishing it')
     return parser.parse_args(argv)
 
 
-def start_node() -> subprocess.Popen:
-    """wbk_node in its own process, configured by config/demo.yaml."""
+def start_node(detection: str) -> subprocess.Popen:
+    """wbk_node in its own process, configured by config/demo.yaml and `detection`."""
     return subprocess.Popen([sys.executable, '-m', 'wbk_ros.node.main', '--ros-args',
-                             '--params-file', str(config_file('demo.yaml'))], env=os.environ)
+                             '--params-file', str(config_file('demo.yaml')),
+                             '-p', f'contact_detection:={detection}'], env=os.environ)
 
 
 def stop(process: subprocess.Popen) -> int:
@@ -52,13 +60,14 @@ def main(args: list = None) -> int:
     options = parse_args(rclpy.utilities.remove_ros_args(argv)[1:])
     if options.record is not None:
         from wbk_ros.demo.record import record
-        count = record(options.record, options.duration or 10.0, options.rate)
+        count = record(options.record, options.duration or 10.0, options.rate,
+                       SLIP_STEP if options.slip else None)
         print(f'wrote {count} joint states of the demo motion to {options.record}')
         return 0
-    node_process = start_node() if options.with_node else None
+    node_process = start_node(options.detection) if options.with_node else None
     rclpy.init(args=argv)
     executor = SingleThreadedExecutor()
-    nodes = [DemoSource(options.rate)]
+    nodes = [DemoSource(options.rate, SLIP_STEP if options.slip else None)]
     if not options.no_status:
         nodes.append(StatusMonitor())
     for node in nodes:

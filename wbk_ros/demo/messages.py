@@ -3,12 +3,15 @@
 """The demo robot's file and its motion as messages (no rclpy node: the recorder uses it too)."""
 
 from builtin_interfaces.msg import Time
+from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import JointState
 
 from wbk_ros.demo.gait import GaitSample
 
 DEMO_URDF = 'demo_humanoid.urdf'
+WRENCH_TOPICS = {'l': 'contacts/l_sole/wrench', 'r': 'contacts/r_sole/wrench'}
+"""Where the node reads each sole's wrench under wrench detection."""
 
 
 def fill_messages(sample: GaitSample, stamp: Time, odom: Odometry, joints: JointState) -> None:
@@ -25,3 +28,21 @@ def fill_messages(sample: GaitSample, stamp: Time, odom: Odometry, joints: Joint
     joints.header.stamp = stamp
     joints.position = sample.joint_positions.tolist()
     joints.velocity = sample.joint_velocities.tolist()
+    joints.effort = sample.joint_efforts.tolist()
+
+
+def sole_wrenches() -> dict:
+    """Side -> the WrenchStamped of that sole's force-torque sensor (its frame is the sole)."""
+    wrenches = {}
+    for side in 'lr':
+        wrenches[side] = WrenchStamped()
+        wrenches[side].header.frame_id = f'{side}_sole'
+    return wrenches
+
+
+def fill_wrenches(sample: GaitSample, stamp: Time, wrenches: dict) -> None:
+    """Write the soles' forces of one instant into their WrenchStamped, stamped `stamp`."""
+    for side, msg in wrenches.items():
+        msg.header.stamp = stamp
+        force = msg.wrench.force
+        force.x, force.y, force.z = sample.sole_forces[side].tolist()

@@ -1,6 +1,6 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""A live status line for a running wbk_node: update rate, latency, residual per contact."""
+"""A live status line for a running wbk_node: rate, latency, each contact's state and residual."""
 
 import sys
 from typing import TextIO
@@ -9,24 +9,33 @@ from geometry_msgs.msg import PoseArray
 import numpy as np
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from std_msgs.msg import Float64MultiArray
+from std_msgs.msg import Float64MultiArray, UInt8MultiArray
 
+from wbk_ros.node.qos import LATCHED_QOS
 from wbk_ros.wire.conversions import stamp_ns
+
+STATE_WORDS = ('swing', 'STANCE', 'unknown')
+"""How the line shows each contact state (0 not in contact, 1 in contact, 2 unknown)."""
 
 
 class StatusMonitor(Node):
     """Subscribes to a wbk node's outputs and rewrites one terminal line twice a second."""
 
-    def __init__(self, target: str = 'wbk', out: TextIO = sys.stdout, **kwargs):
+    def __init__(self, target: str = 'wbk', out: TextIO = sys.stdout,
+                 contacts: tuple = ('l_sole', 'r_sole'), **kwargs):
         super().__init__('wbk_status', **kwargs)
         self.out = out
         self.count = 0
         self.latencies = []
         self.residual = np.zeros(0)
-        self.labels = []
+        self.labels = contacts
+        self.states = b''
+        self.slips = 0
         self.create_subscription(PoseArray, f'{target}/link_poses', self._on_poses, 10)
         self.create_subscription(
             Float64MultiArray, f'{target}/contact_residual', self._on_residual, 10)
+        self.create_subscription(UInt8MultiArray, f'{target}/contact_states', self._on_states,
+                                 LATCHED_QOS)
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.5, self._print, clock=self.steady)
         self.last_print_ns = self.steady.now().nanoseconds
@@ -39,11 +48,19 @@ class StatusMonitor(Node):
         rows = msg.layout.dim[1].size if len(msg.layout.dim) == 2 else 1
         self.residual = np.linalg.norm(np.asarray(msg.data).reshape(-1, max(rows, 1)), axis=1)
 
+    def _on_states(self, msg: UInt8MultiArray) -> None:
+        self.states = bytes(msg.data)
+
+    def _contact(self, i: int, norm: float) -> str:
+        name = self.labels[i] if i < len(self.labels) else f'c{i}'
+        state = STATE_WORDS[self.states[i]] if i < len(self.states) else '-'
+        return f'{name} {state:7s} {norm:.1e} m/s'
+
     def _print(self) -> None:
         now = self.steady.now().nanoseconds
         rate = self.count / ((now - self.last_print_ns) * 1e-9)
         latency = np.median(self.latencies) * 1e-6 if self.latencies else float('nan')
-        contacts = '  '.join(f'c{i} {norm:.2e} m/s' for i, norm in enumerate(self.residual))
+        contacts = '  '.join(self._contact(i, norm) for i, norm in enumerate(self.residual))
         self.out.write(f'\rwbk  {rate:6.1f} Hz  latency {latency:6.2f} ms  |J_c v| {contacts}   ')
         self.out.flush()
         self.count, self.latencies, self.last_print_ns = 0, [], now

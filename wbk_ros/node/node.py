@@ -2,9 +2,11 @@
 # SPDX-License-Identifier: Apache-2.0
 """WbkNode: subscribes raw bytes into the input processor; its outputs go to rclpy publishers."""
 
+import functools
 import time
 from typing import Callable
 
+from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
@@ -15,7 +17,7 @@ from rclpy.serialization import serialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
-from wbk_ros.core import ConfigError, FrameError, ModelError, RobotModel
+from wbk_ros.core import ConfigError, ContactDetection, FrameError, ModelError, RobotModel
 from wbk_ros.node import parameters
 from wbk_ros.node.publisher_sink import PublisherSink
 from wbk_ros.node.qos import INPUT_QOS, INPUT_QOS_OVERRIDES, LATCHED_QOS
@@ -23,6 +25,7 @@ from wbk_ros.pipeline import outputs
 from wbk_ros.pipeline.config import config_from_values, FRAME_PARAMETERS
 from wbk_ros.pipeline.diagnostics import diagnostics_message, take_snapshot
 from wbk_ros.pipeline.processor import check_frames, guarded, InputProcessor
+from wbk_ros.pipeline.topic_names import wrench_topic
 
 DIAGNOSTICS_PERIOD = 1.0
 
@@ -48,6 +51,9 @@ class WbkNode(Node):
         self._subscribe_input(Odometry, 'odom', self.processor.on_odometry)
         self._subscribe_input(JointState, 'joint_states', self._on_joint_state_with_info
                               if message_info else self.processor.on_joint_state)
+        self._wrench_subscriptions: dict = {}
+        """Contact frame -> its wrench subscription, under wrench detection."""
+        self._subscribe_wrenches()
         self._load_model_at_start_up()
         self.add_pre_set_parameters_callback(self._normalize_parameters)
         self.add_on_set_parameters_callback(self._check_parameters)
@@ -75,13 +81,25 @@ class WbkNode(Node):
     def _now_ns(self) -> int:
         return self.get_clock().now().nanoseconds
 
-    def _subscribe_input(self, msg_type, topic: str, callback: Callable) -> None:
+    def _subscribe_input(self, msg_type, topic: str, callback: Callable):
         """Subscribe to raw CDR bytes, QoS overridable, reporting publishers it cannot take."""
         events = SubscriptionEventCallbacks(
             incompatible_qos=lambda info: self._on_incompatible_qos(topic, info))
-        self.create_subscription(msg_type, topic, callback, INPUT_QOS, raw=True,
-                                 qos_overriding_options=INPUT_QOS_OVERRIDES,
-                                 event_callbacks=events)
+        return self.create_subscription(msg_type, topic, callback, INPUT_QOS, raw=True,
+                                        qos_overriding_options=INPUT_QOS_OVERRIDES,
+                                        event_callbacks=events)
+
+    def _subscribe_wrenches(self) -> None:
+        """Subscribe `contacts/<token>/wrench` of each contact frame under wrench detection."""
+        config = self.config
+        wanted = (set(config.contact_frames)
+                  if config.contact_detection is ContactDetection.WRENCH else set())
+        for frame in set(self._wrench_subscriptions) - wanted:
+            self.destroy_subscription(self._wrench_subscriptions.pop(frame))
+        for frame in sorted(wanted - set(self._wrench_subscriptions)):
+            self._wrench_subscriptions[frame] = self._subscribe_input(
+                WrenchStamped, wrench_topic(frame),
+                functools.partial(self.processor.on_wrench, frame))
 
     def _on_joint_state_with_info(self, data: bytes, info: dict) -> None:
         self.processor.on_joint_state(data, time.monotonic_ns(),
@@ -172,3 +190,5 @@ class WbkNode(Node):
             self.processor.reconfigure(config, names)
         if 'publish_rate' in names:
             self._set_rate_timer()
+        if not names.isdisjoint(('contact_frames', 'contact_detection')):
+            self._subscribe_wrenches()

@@ -7,7 +7,14 @@ from dataclasses import dataclass
 import enum
 from typing import Any, Mapping
 
-from wbk_ros.core import ConfigError, ContactModel, parse_contact_model, parse_reference_frame
+from wbk_ros.core import (
+    ConfigError,
+    ContactDetection,
+    ContactModel,
+    parse_contact_detection,
+    parse_contact_model,
+    parse_reference_frame,
+)
 from wbk_ros.pipeline.topic_names import topic_token
 
 
@@ -57,9 +64,18 @@ SPECS = (
                   'also publish the stacked contact Jacobian'),
     ParameterSpec('require_all_joints', Kind.BOOL, True,
                   'publish only once every movable joint has arrived'),
+    ParameterSpec('contact_detection', Kind.STRING, 'fixed',
+                  'stance of each contact: "fixed" (always), "wrench" or "effort"'),
+    ParameterSpec('contact_force_on', Kind.DOUBLE, 0.0,
+                  'normal force [N] above which a contact is in contact; 0 = m g / (2 n)'),
+    ParameterSpec('contact_force_off', Kind.DOUBLE, 0.0,
+                  'normal force [N] below which a contact leaves contact; 0 = m g / (4 n)'),
+    ParameterSpec('publish_leg_odometry', Kind.BOOL, False,
+                  'publish the base twist that brings the stance contacts to rest'),
 )
 SPEC = {spec.name: spec for spec in SPECS}
-NON_NEGATIVE = ('publish_rate', 'odom_timeout', 'slip_threshold')
+NON_NEGATIVE = ('publish_rate', 'odom_timeout', 'slip_threshold', 'contact_force_on',
+                'contact_force_off')
 FRAME_PARAMETERS = ('base_frame', 'links', 'contact_frames')
 """Parameters that name frames of the model, checked against it."""
 
@@ -82,6 +98,10 @@ class Config:
     slip_threshold: float
     publish_jacobians: bool
     require_all_joints: bool
+    contact_detection: ContactDetection
+    contact_force_on: float
+    contact_force_off: float
+    publish_leg_odometry: bool
 
 
 def coerce(name: str, value: Any) -> Any:
@@ -117,14 +137,28 @@ def config_from_values(values: Mapping[str, Any]) -> Config:
         if not merged[name] >= 0.0:
             raise ConfigError(f'parameter "{name}" must be >= 0, got {merged[name]}')
     for name, parse in (('contact_model', parse_contact_model),
-                        ('reference_frame', parse_reference_frame)):
+                        ('reference_frame', parse_reference_frame),
+                        ('contact_detection', parse_contact_detection)):
         try:
             parse(merged[name])
         except ConfigError as error:
             raise ConfigError(f'parameter "{name}": {error}') from None
     _check_tokens(merged['contact_frames'])
+    on, off = merged['contact_force_on'], merged['contact_force_off']
+    if on and off and off >= on:
+        raise ConfigError(f'parameter "contact_force_off" ({off:g} N) must be below '
+                          f'"contact_force_on" ({on:g} N)')
     merged['contact_model'] = parse_contact_model(merged['contact_model'])
+    merged['contact_detection'] = parse_contact_detection(merged['contact_detection'])
     return Config(**merged)
+
+
+def config_values(config: Config) -> dict:
+    """Return a Config as the parameter values it was made from (enums by their names)."""
+    values = dict(vars(config))
+    values['contact_model'] = config.contact_model.name.lower()
+    values['contact_detection'] = config.contact_detection.value
+    return values
 
 
 def _check_tokens(frames: tuple) -> None:

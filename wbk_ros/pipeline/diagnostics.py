@@ -13,6 +13,8 @@ from typing import Optional
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
+from wbk_ros.core import ContactDetection
+from wbk_ros.core.contacts import IN_CONTACT, STATE_NAMES
 from wbk_ros.pipeline.processor import InputProcessor
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
@@ -82,6 +84,7 @@ def _inputs(processor: InputProcessor, period_s: float, now_ns: int) -> Status:
     health, config = processor.health, processor.config
     taken, sent = health.joint_states.take_rates(period_s)
     odom_rate, _ = health.odometry.take_rates(period_s)
+    wrench_rate, _ = health.wrenches.take_rates(period_s)
     values = {
         'joint_states rate [Hz]': f'{taken:.1f}',
         'joint_states sent [Hz]': f'{sent:.1f}',
@@ -90,6 +93,8 @@ def _inputs(processor: InputProcessor, period_s: float, now_ns: int) -> Status:
         'odom age [s]': f'{health.odometry.age_s(now_ns):.3f}',
         'unknown joint names ignored': ' '.join(sorted(health.unknown_names)),
     }
+    if config.contact_detection is ContactDetection.WRENCH:
+        values['wrenches rate [Hz]'] = f'{wrench_rate:.1f}'
     values.update({f'rejected: {reason}': count
                    for reason, count in sorted(health.rejected.items())})
     values.update({f'event: {event}': count for event, count in sorted(health.events.items())
@@ -131,20 +136,34 @@ def _contacts(processor: InputProcessor) -> Status:
     config, encoder = processor.config, processor.encoder
     if encoder is None or not config.contact_frames:
         return Status(OK, 'no contact frames', {})
+    contacts = encoder.contacts
+    values = {'detection': contacts.detection.value, 'slips since start': contacts.slips}
+    if contacts.measures_forces:
+        values.update({'contact_force_on [N]': f'{contacts.trigger.force_on:.1f}',
+                       'contact_force_off [N]': f'{contacts.trigger.force_off:.1f}',
+                       'stale wrenches': contacts.stale_count})
+    for frame, state, force in zip(config.contact_frames, contacts.states,
+                                   contacts.normal_forces):
+        values[f'{frame} state'] = STATE_NAMES[int(state)]
+        if contacts.measures_forces:
+            values[f'{frame} normal force [N]'] = f'{force:.1f}'
     norms = encoder.residual_norms
     if norms is None:
         lacking = processor.state.joints_without_velocity
         reason = (f'no velocity for {len(lacking)} joints: {" ".join(lacking)}' if lacking
                   else 'no base twist')
-        return Status(OK, f'residuals not published: {reason}',
-                      {'frames': ' '.join(config.contact_frames)})
-    values = {f'{frame} |J_c v| [m/s]': f'{norm:.3g}'
-              for frame, norm in zip(config.contact_frames, norms)}
-    slipping = [frame for frame, norm in zip(config.contact_frames, norms)
-                if norm > config.slip_threshold]
+        values['frames'] = ' '.join(config.contact_frames)
+        return Status(OK, f'residuals not published: {reason}', values)
+    values.update({f'{frame} |J_c v| [m/s]': f'{norm:.3g}'
+                   for frame, norm in zip(config.contact_frames, norms)})
+    slipping = [frame for frame, norm, state in zip(config.contact_frames, norms, contacts.states)
+                if norm > config.slip_threshold and state == IN_CONTACT]
     if slipping:
-        return Status(WARN, 'above slip_threshold: ' + ' '.join(slipping), values)
-    return Status(OK, 'contacts hold', values)
+        return Status(WARN, 'in contact and above slip_threshold: ' + ' '.join(slipping),
+                      values)
+    standing = sum(1 for state in contacts.states if state == IN_CONTACT)
+    return Status(OK, f'{standing} of {len(config.contact_frames)} in contact, none slips',
+                  values)
 
 
 def _compute(processor: InputProcessor) -> Status:

@@ -4,13 +4,20 @@
 
 from typing import Optional
 
-from geometry_msgs.msg import PointStamped, TwistStamped, Vector3Stamped
+from geometry_msgs.msg import (
+    PointStamped,
+    TwistStamped,
+    TwistWithCovarianceStamped,
+    Vector3Stamped,
+)
 import numpy as np
 import pinocchio as pin
 from rclpy.serialization import serialize_message
+from std_msgs.msg import UInt8MultiArray
 
 from wbk_ros.core import Kinematics, WholeBodyKinematics
 from wbk_ros.pipeline import outputs
+from wbk_ros.pipeline.contacts import ContactTracker
 from wbk_ros.pipeline.outputs import Sink
 from wbk_ros.wire import conversions
 from wbk_ros.wire.cdr import STAMP, STAMP_BYTES
@@ -25,9 +32,11 @@ class OutputEncoder:
     Jacobian choice; the world frame may change under it (the stamped outputs are laid out again).
     """
 
-    def __init__(self, kinematics: WholeBodyKinematics, sink: Sink, with_jacobian: bool):
+    def __init__(self, kinematics: WholeBodyKinematics, sink: Sink, with_jacobian: bool,
+                 contacts: ContactTracker):
         self.kinematics = kinematics
         self.with_jacobian = with_jacobian
+        self.contacts = contacts
         self._sink = sink
         links, contacts = len(kinematics.link_names), len(kinematics.contact_frames)
         rows, nv = kinematics.contact_rows, kinematics.model.nv
@@ -54,6 +63,12 @@ class OutputEncoder:
         self._send_jacobian = send[outputs.CONTACT_JACOBIAN]
         """Senders bound once: an Output key hashes its fields on every lookup."""
         self.send_twists = [sink.add(output) for output in self.twist_outputs]
+        self.states = SerializedMessage(
+            conversions.labelled_array(('contact',), (contacts,), UInt8MultiArray),
+            conversions.fill_bytes, (contacts,))
+        self._send_states = send[outputs.CONTACT_STATES]
+        self.optional_outputs = self._contact_outputs(sink, contacts)
+        """Outputs only some settings have; retired when a successor has them no more."""
         self._residual_values = self.residual.values.reshape(-1)
         self._world_frame: Optional[str] = None
         """The frame the stamped outputs are laid out for; set by the first update."""
@@ -61,6 +76,28 @@ class OutputEncoder:
         """The last update had velocities, so `residual` holds its J_c v."""
         send[outputs.LINK_NAMES](
             serialize_message(conversions.link_names_message(kinematics.link_names)))
+        if not self.contacts.measures_forces:
+            self._write_states()
+
+    def _contact_outputs(self, sink: Sink, contacts: int) -> list:
+        """Open the normal-force and leg-odometry outputs where the tracker computes them."""
+        opened = []
+        if self.contacts.measures_forces:
+            self.forces = SerializedMessage(
+                conversions.labelled_array(('contact',), (contacts,)), conversions.fill_array,
+                (contacts,))
+            self._send_forces = sink.add(outputs.CONTACT_NORMAL_FORCES)
+            opened.append(outputs.CONTACT_NORMAL_FORCES)
+        if self.contacts.with_leg_odometry:
+            self.leg_odometry = FramedMessage(TwistWithCovarianceStamped,
+                                              conversions.fill_twist_with_covariance, (42,))
+            self._send_leg_odometry = sink.add(outputs.LEG_ODOMETRY)
+            opened.append(outputs.LEG_ODOMETRY)
+        return opened
+
+    def _write_states(self) -> None:
+        self.states.values[:] = self.contacts.states
+        self._send_states(self.states.buffer)
 
     @property
     def residual_norms(self) -> Optional[np.ndarray]:
@@ -95,6 +132,23 @@ class OutputEncoder:
         self.has_residual = k.has_velocity
         if k.has_velocity:
             self._send_velocities(k)
+        contacts = self.contacts
+        if contacts.measures_forces:
+            self._write_states()
+            self.forces.values[:] = contacts.normal_forces
+            self._send_forces(self.forces.buffer)
+
+    def send_leg_odometry(self, stamp: tuple, base_frame: str) -> None:
+        """Send the tracker's leg odometry, if it has one, stamped (sec, nanosec)."""
+        leg = self.contacts.leg
+        if leg is None:
+            return
+        message = self.leg_odometry.framed(base_frame)
+        message.buffer[STAMP_BYTES] = STAMP.pack(*stamp)
+        values = message.values
+        values[:6] = leg.twist
+        values[6:] = leg.covariance.reshape(-1)
+        self._send_leg_odometry(message.buffer)
 
     def _send_velocities(self, k: Kinematics) -> None:
         velocity = self._framed_com_velocity
@@ -120,8 +174,13 @@ class OutputEncoder:
         """The buffers whose header stamp every update rewrites."""
         self._world_frame = world_frame
 
+    @property
+    def own_outputs(self) -> tuple:
+        """Return the outputs of this set-up's frames and settings (the fixed ones aside)."""
+        return (*self.twist_outputs, *self.optional_outputs)
+
     def retire(self, keep: tuple = ()) -> None:
-        """Retire the contact twist outputs, except those in `keep` (a successor's)."""
-        for output in self.twist_outputs:
+        """Retire this set-up's own outputs, except those in `keep` (a successor's)."""
+        for output in self.own_outputs:
             if output not in keep:
                 self._sink.retire(output)

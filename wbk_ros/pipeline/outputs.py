@@ -12,8 +12,14 @@ from dataclasses import dataclass
 from typing import Callable, Protocol
 
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PointStamped, PoseArray, TwistStamped, Vector3Stamped
-from std_msgs.msg import Float64MultiArray, String
+from geometry_msgs.msg import (
+    PointStamped,
+    PoseArray,
+    TwistStamped,
+    TwistWithCovarianceStamped,
+    Vector3Stamped,
+)
+from std_msgs.msg import Float64MultiArray, String, UInt8MultiArray
 
 from wbk_ros.pipeline.topic_names import topic_token
 
@@ -37,8 +43,13 @@ CONTACT_RESIDUAL = Output('~/contact_residual', Float64MultiArray)
 CONTACT_JACOBIAN = Output('~/contact_jacobian', Float64MultiArray)
 COM = Output('~/com', PointStamped)
 COM_VELOCITY = Output('~/com_velocity', Vector3Stamped)
+CONTACT_STATES = Output('~/contact_states', UInt8MultiArray, latched=True)
+"""Latched: under `fixed` detection it is sent once, when the contact frames are set."""
+CONTACT_NORMAL_FORCES = Output('~/contact_normal_forces', Float64MultiArray)
+LEG_ODOMETRY = Output('~/leg_odometry', TwistWithCovarianceStamped)
 DIAGNOSTICS = Output('/diagnostics', DiagnosticArray)
-FIXED_OUTPUTS = (LINK_POSES, LINK_NAMES, CONTACT_RESIDUAL, CONTACT_JACOBIAN, COM, COM_VELOCITY)
+FIXED_OUTPUTS = (LINK_POSES, LINK_NAMES, CONTACT_RESIDUAL, CONTACT_JACOBIAN, COM, COM_VELOCITY,
+                 CONTACT_STATES)
 """Outputs every model has, in the order they are opened."""
 
 

@@ -14,6 +14,7 @@ import time
 from typing import Callable, Optional, Protocol
 
 from wbk_ros.core import (
+    ContactDetection,
     FrameError,
     ModelError,
     NoKnownJointsError,
@@ -23,15 +24,18 @@ from wbk_ros.core import (
     WholeBodyKinematics,
 )
 from wbk_ros.pipeline.config import Config
+from wbk_ros.pipeline.contacts import ContactTracker
 from wbk_ros.pipeline.encoder import OutputEncoder
 from wbk_ros.pipeline.health import DurationStats, InputHealth
 from wbk_ros.pipeline.outputs import Sink
 from wbk_ros.wire.inputs import JointStateReader, OdometryReader
 
 LOG_THROTTLE = 1.0
-KINEMATICS_PARAMETERS = frozenset(
-    ('links', 'contact_frames', 'contact_model', 'reference_frame', 'publish_jacobians'))
-"""Parameters whose change rebuilds the kinematics and outputs (the held state stays)."""
+KINEMATICS_PARAMETERS = frozenset((
+    'links', 'contact_frames', 'contact_model', 'reference_frame', 'publish_jacobians',
+    'contact_detection', 'contact_force_on', 'contact_force_off', 'publish_leg_odometry',
+    'slip_threshold', 'odom_timeout'))
+"""Parameters whose change rebuilds the kinematics, contacts and outputs (the state stays)."""
 MAX_STREAMS = 32
 """Joint-state streams (distinct name lists) whose stamps are remembered."""
 
@@ -153,9 +157,11 @@ class InputProcessor:
         config, old = self.config, self.encoder
         kinematics = WholeBodyKinematics(self.model, config.links or None, config.contact_frames,
                                          config.contact_model, config.reference_frame)
-        self.encoder = OutputEncoder(kinematics, self.sink, config.publish_jacobians)
+        contacts = ContactTracker(self.model, config, config.publish_leg_odometry)
+        self.encoder = OutputEncoder(kinematics, self.sink, config.publish_jacobians, contacts)
+        self.joint_reader.with_efforts = contacts.detection is ContactDetection.EFFORT
         if old is not None:
-            old.retire(keep=tuple(self.encoder.twist_outputs))
+            old.retire(keep=self.encoder.own_outputs)
         self.model_problem = ''
 
     @guarded
@@ -219,7 +225,8 @@ class InputProcessor:
             return
         try:
             msg = self.joint_reader.read(data)
-            update = state.set_joints(msg.names, msg.positions, msg.velocities)
+            update = state.set_joints(msg.names, msg.positions, msg.velocities,
+                                      msg.efforts if self.joint_reader.with_efforts else None)
         except NoKnownJointsError as error:
             self.health.note_unknown(error.unknown)
             self._reject(error.reason, f'joint state refused: {error}')
@@ -241,6 +248,35 @@ class InputProcessor:
             self.pending = stamp
         elif self.ready:
             self._publish(stamp)
+        elif self.legs_only:
+            self._publish_leg_odometry(stamp)
+
+    @guarded
+    def on_wrench(self, frame: str, data: bytes, receipt_ns: Optional[int] = None) -> None:
+        """Take a serialized geometry_msgs/WrenchStamped measured at contact `frame`."""
+        self.health.wrenches.tick(time.monotonic_ns() if receipt_ns is None else receipt_ns)
+        encoder = self.encoder
+        if encoder is None or encoder.contacts.detection is not ContactDetection.WRENCH:
+            return
+        try:
+            encoder.contacts.take_wrench(frame, data, self.clock_ns)
+        except FrameError as error:
+            self._reject('wrench_unknown_frame', f'wrench of contact "{frame}" refused: {error}')
+        except StateError as error:
+            self._reject(f'wrench_{error.reason}', f'wrench of contact "{frame}" refused: {error}')
+
+    @property
+    def legs_only(self) -> bool:
+        """
+        Tell whether leg odometry alone can be published: the base is unknown, the joints are.
+
+        Only under fixed detection, which needs no base orientation to find the vertical.
+        """
+        state, encoder = self.state, self.encoder
+        return (encoder is not None and encoder.contacts.with_leg_odometry
+                and encoder.contacts.detection is ContactDetection.FIXED
+                and not state.base_known and state.joint_velocities_complete
+                and (state.joints_complete or not self.config.require_all_joints))
 
     def _check_stream(self, names: tuple, stamp_ns: int, sequence: Optional[int]) -> None:
         """
@@ -274,21 +310,40 @@ class InputProcessor:
         if self.config.floating_base:
             self.state.forget_base()
             self.odom_stamp_ns = None
+        if self.encoder is not None:
+            self.encoder.contacts.forget()
 
     @guarded
     def on_rate_tick(self) -> None:
         """Publish the newest joint state since the last tick (publish_rate > 0)."""
         stamp = self.pending
-        if stamp is not None and self.ready:
+        if stamp is None:
+            return
+        if self.ready:
             self.pending = None
             self._publish(stamp)
+        elif self.legs_only:
+            self.pending = None
+            self._publish_leg_odometry(stamp)
 
     def _publish(self, stamp: tuple) -> None:
         """Send the outputs of the held state; the driver has set the sink's time (Sink.at)."""
         started = time.perf_counter()
         state, encoder = self.state, self.encoder
         k = encoder.kinematics.update(state.q, state.v if state.has_velocity else None)
+        encoder.contacts.update(k, state, stamp[0] * 1_000_000_000 + stamp[1])
         encoder.send_update(k, stamp, self.world_frame)
+        if encoder.contacts.with_leg_odometry:
+            encoder.send_leg_odometry(stamp, state.base_frame)
+        self.compute.add(time.perf_counter() - started)
+
+    def _publish_leg_odometry(self, stamp: tuple) -> None:
+        """Send leg odometry alone, from the joints (no base pose or twist known yet)."""
+        started = time.perf_counter()
+        state, encoder = self.state, self.encoder
+        k = encoder.kinematics.update(state.q, None)
+        encoder.contacts.update_leg_odometry(k, state)
+        encoder.send_leg_odometry(stamp, state.base_frame)
         self.compute.add(time.perf_counter() - started)
 
     def odometry_age_s(self) -> Optional[float]:

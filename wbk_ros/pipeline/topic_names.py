@@ -20,3 +20,8 @@ def topic_token(frame: str) -> str:
     if not token or token[0].isdigit():
         token = '_' + token.lstrip('_')
     return token
+
+
+def wrench_topic(frame: str) -> str:
+    """Return the input topic of one contact's measured wrench: `contacts/<token>/wrench`."""
+    return f'contacts/{topic_token(frame)}/wrench'

@@ -11,10 +11,11 @@ from geometry_msgs.msg import (
     Pose,
     PoseArray,
     TwistStamped,
+    TwistWithCovarianceStamped,
     Vector3Stamped,
 )
 import numpy as np
-from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String, UInt8MultiArray
 import yaml
 
 
@@ -56,9 +57,19 @@ def fill_twist(msg: TwistStamped, twist: np.ndarray) -> None:
     angular.x, angular.y, angular.z = values[3], values[4], values[5]
 
 
-def labelled_array(labels: Sequence[str], sizes: Sequence[int]) -> Float64MultiArray:
-    """Build a row-major Float64MultiArray with labelled dimensions."""
-    msg = Float64MultiArray()
+def fill_twist_with_covariance(msg: TwistWithCovarianceStamped, values: np.ndarray) -> None:
+    """Write 42 numbers, a twist [linear; angular] then its 6 x 6 covariance, into the message."""
+    twist = msg.twist.twist
+    numbers = values.tolist()
+    twist.linear.x, twist.linear.y, twist.linear.z = numbers[0:3]
+    twist.angular.x, twist.angular.y, twist.angular.z = numbers[3:6]
+    msg.twist.covariance = np.asarray(values[6:], dtype=float)
+
+
+def labelled_array(labels: Sequence[str], sizes: Sequence[int],
+                   msg_type: type = Float64MultiArray):
+    """Build a row-major MultiArray (Float64 unless told) with labelled dimensions."""
+    msg = msg_type()
     strides = [int(np.prod(sizes[i:])) for i in range(len(sizes))]
     msg.layout.dim = [MultiArrayDimension(label=label, size=size, stride=stride)
                       for label, size, stride in zip(labels, sizes, strides)]
@@ -70,6 +81,11 @@ def fill_array(msg: Float64MultiArray, values: np.ndarray) -> None:
     data = array('d')
     data.frombytes(np.ascontiguousarray(values, dtype=np.float64).tobytes())
     msg.data = data
+
+
+def fill_bytes(msg: UInt8MultiArray, values: np.ndarray) -> None:
+    """Set the data of a UInt8MultiArray from a numpy array (row-major)."""
+    msg.data = np.ascontiguousarray(values, dtype=np.uint8).tobytes()
 
 
 def link_names_message(names: Sequence[str]) -> String:

@@ -1,7 +1,7 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-JointState and Odometry read straight from their CDR bytes (subscriptions with raw=True).
+JointState, Odometry and WrenchStamped read from their CDR bytes (raw=True subscriptions).
 
 Turning each message into Python objects costs rclpy more than the kinematics: a Talos
 JointState at 1 kHz and Odometry at 500 Hz took 12 % of a core before any callback ran. Only
@@ -33,6 +33,8 @@ from wbk_ros.wire.cdr import (
 COVARIANCE_BYTES = 36 * 8
 POSE_AND_TWIST = struct.Struct(f'<7d{COVARIANCE_BYTES}x6d')
 """An Odometry's pose, its covariance (skipped) and its twist: one block after the frames."""
+WRENCH = struct.Struct('<6d')
+"""A Wrench: force, then torque."""
 
 
 class JointMessage(NamedTuple):
@@ -43,6 +45,8 @@ class JointMessage(NamedTuple):
     names: tuple
     positions: tuple
     velocities: tuple
+    efforts: tuple
+    """Read only by a reader made `with_efforts`; () otherwise."""
 
 
 class OdometryMessage(NamedTuple):
@@ -56,6 +60,16 @@ class OdometryMessage(NamedTuple):
     orientation: tuple
     linear: tuple
     angular: tuple
+
+
+class WrenchMessage(NamedTuple):
+    """A geometry_msgs/WrenchStamped: force [N] and torque [N m] in `frame_id`."""
+
+    sec: int
+    nanosec: int
+    frame_id: str
+    force: tuple
+    torque: tuple
 
 
 class _Reader:
@@ -119,15 +133,20 @@ class _Layout(NamedTuple):
     """Where the float64 values start."""
     position_values: struct.Struct
     velocity_values: struct.Struct
+    efforts_at: int
+    """Where the effort values start: the rest of the message (its size fixes their count)."""
+    effort_values: struct.Struct
 
     @classmethod
     def of(cls, size: int, names_at: int, positions_count_at: int, n_positions: int,
-           velocities_count_at: int, n_velocities: int) -> '_Layout':
+           velocities_count_at: int, n_velocities: int, efforts_count_at: int,
+           n_efforts: int) -> '_Layout':
         """Build the layout, working out where each array's values start."""
         return cls(size, names_at, positions_count_at, n_positions, velocities_count_at,
                    n_velocities, doubles_offset(positions_count_at, n_positions),
                    doubles_offset(velocities_count_at, n_velocities), doubles(n_positions),
-                   doubles(n_velocities))
+                   doubles(n_velocities), doubles_offset(efforts_count_at, n_efforts),
+                   doubles(n_efforts))
 
     def matches(self, data: bytes) -> bool:
         """Tell whether `data`, of a name list checked apart, has its parts where these are."""
@@ -142,7 +161,9 @@ class _Layout(NamedTuple):
 class JointStateReader:
     """Reads JointState bytes, remembering the bytes and names of the last name list."""
 
-    def __init__(self):
+    def __init__(self, with_efforts: bool = False):
+        self.with_efforts = with_efforts
+        """Read the effort array too (contact detection from efforts); skipped otherwise."""
         self._names: tuple = ()
         self._known: Optional[bytes] = None
         """The last name list's bytes, alignment padding zeroed."""
@@ -155,7 +176,7 @@ class JointStateReader:
         """Where the last message kept its parts."""
 
     def read(self, data: bytes) -> JointMessage:
-        """Return the stamp, names, positions and velocities of a serialized JointState."""
+        """Return the stamp, names, positions, velocities (and efforts) of a JointState."""
         if len(data) < FRAME_ID + 4:
             raise MalformedMessageError(f'{len(data)} bytes cannot hold a JointState')
         if data[:2] != ENCAPSULATION:
@@ -166,7 +187,9 @@ class JointStateReader:
                 and self._names_match(data, layout.names_at)):
             return JointMessage(sec, nanosec, self._names,
                                 layout.position_values.unpack_from(data, layout.positions_at),
-                                layout.velocity_values.unpack_from(data, layout.velocities_at))
+                                layout.velocity_values.unpack_from(data, layout.velocities_at),
+                                layout.effort_values.unpack_from(data, layout.efforts_at)
+                                if self.with_efforts else ())
         reader = _Reader(data, FRAME_ID)
         reader.skip_string()
         reader.align(4)
@@ -179,9 +202,12 @@ class JointStateReader:
         positions = reader.float64s()
         velocities_at = reader.aligned(4)
         velocities = reader.float64s()
+        efforts_at = reader.aligned(4)
+        efforts = reader.float64s()
         self._layout = _Layout.of(len(data), names_at, positions_at, len(positions),
-                                  velocities_at, len(velocities))
-        return JointMessage(sec, nanosec, self._names, positions, velocities)
+                                  velocities_at, len(velocities), efforts_at, len(efforts))
+        return JointMessage(sec, nanosec, self._names, positions, velocities,
+                            efforts if self.with_efforts else ())
 
     def _names_match(self, data: bytes, start: int) -> bool:
         """
@@ -276,3 +302,31 @@ class OdometryReader:
         sec, nanosec = STAMP.unpack_from(data, STAMP_OFFSET)
         return OdometryMessage(sec, nanosec, *layout.names, values[:3], values[3:7],
                                values[7:10], values[10:])
+
+
+class WrenchReader:
+    """Reads WrenchStamped bytes: its frame is found again where the last message had it."""
+
+    def __init__(self):
+        self._frame_bytes = b''
+        self._frame_id = ''
+        self._values_at = 0
+
+    def read(self, data: bytes) -> WrenchMessage:
+        """Return the stamp, frame, force and torque of a serialized WrenchStamped."""
+        if data[:2] != ENCAPSULATION:
+            raise not_little_endian(data, 'WrenchStamped')
+        known = self._frame_bytes
+        if not known or data[FRAME_ID:FRAME_ID + len(known)] != known:
+            if len(data) < FRAME_ID + 4:
+                raise MalformedMessageError(f'{len(data)} bytes cannot hold a WrenchStamped')
+            reader = _Reader(data, FRAME_ID)
+            frame_id = reader.string()
+            self._frame_bytes, self._frame_id = data[FRAME_ID:reader.position], frame_id
+            self._values_at = reader.aligned(8)
+        end = self._values_at + WRENCH.size
+        if end > len(data):
+            raise MalformedMessageError(f'message ends at byte {len(data)}, {end} needed')
+        values = WRENCH.unpack_from(data, self._values_at)
+        sec, nanosec = STAMP.unpack_from(data, STAMP_OFFSET)
+        return WrenchMessage(sec, nanosec, self._frame_id, values[:3], values[3:])

@@ -13,10 +13,16 @@ its buffer held).
 
 from typing import Callable, Optional
 
-from geometry_msgs.msg import PointStamped, PoseArray, TwistStamped, Vector3Stamped
+from geometry_msgs.msg import (
+    PointStamped,
+    PoseArray,
+    TwistStamped,
+    TwistWithCovarianceStamped,
+    Vector3Stamped,
+)
 import numpy as np
 from rclpy.serialization import deserialize_message, serialize_message
-from std_msgs.msg import Float64MultiArray
+from std_msgs.msg import Float64MultiArray, UInt8MultiArray
 
 from wbk_ros.wire.cdr import CDR_LITTLE_ENDIAN, LayoutError, padding, STAMP, UINT32
 
@@ -49,12 +55,12 @@ class CdrWriter:
         self.data += STAMP.pack(msg.header.stamp.sec, msg.header.stamp.nanosec)
         self.string(msg.header.frame_id)
 
-    def float64s(self, count: int) -> int:
-        """Append zeroed float64s, aligned when there are any; return where the first is."""
+    def values(self, count: int, itemsize: int = 8) -> int:
+        """Append `count` zeroed numbers, aligned when there are any; return where they start."""
         if count:
-            self._align(8)
+            self._align(itemsize)
         offset = len(self.data)
-        self.data += bytes(8 * count)
+        self.data += bytes(itemsize * count)
         return offset
 
 
@@ -73,35 +79,42 @@ LEADING_FIELDS = {
     PointStamped: CdrWriter.header,
     Vector3Stamped: CdrWriter.header,
     TwistStamped: CdrWriter.header,
+    TwistWithCovarianceStamped: CdrWriter.header,
     Float64MultiArray: _labelled_array_fields,
+    UInt8MultiArray: _labelled_array_fields,
 }
-"""What precedes the trailing float64 block, per message type (the sequence length included)."""
+"""What precedes the trailing block of numbers, per message type (the sequence length included)."""
+DTYPES = {UInt8MultiArray: np.dtype('u1')}
+"""The trailing numbers' type where they are not float64."""
 
 
 class SerializedMessage:
-    """The CDR bytes of one message whose stamp and trailing float64 values can be rewritten."""
+    """The CDR bytes of one message whose stamp and trailing numbers can be rewritten."""
 
     def __init__(self, prototype, fill: Callable[[object, np.ndarray], None], shape: tuple):
         """
-        Lay out `prototype` as CDR, its last fields being float64s of `shape` set by `fill`.
+        Lay out `prototype` as CDR, its last fields being numbers of `shape` set by `fill`.
 
         The bytes are checked once: filled with marker values, rclpy must read them back as it
         reads its own serialization of `prototype` filled with the same values, or LayoutError
         is raised.
         """
-        markers = np.pi * np.arange(1, int(np.prod(shape)) + 1).reshape(shape)
+        msg_type = type(prototype)
+        dtype = DTYPES.get(msg_type, np.dtype('<f8'))
+        count = int(np.prod(shape))
+        markers = (np.arange(1, count + 1) % 251 if dtype.kind == 'u'
+                   else np.pi * np.arange(1, count + 1)).astype(dtype).reshape(shape)
         fill(prototype, markers)
         if hasattr(prototype, 'header'):
             prototype.header.stamp.sec, prototype.header.stamp.nanosec = MARKER_STAMP
-        msg_type = type(prototype)
         writer = CdrWriter()
         LEADING_FIELDS[msg_type](writer, prototype)
-        offset = writer.float64s(markers.size)
+        offset = writer.values(markers.size, dtype.itemsize)
         self.buffer = writer.data
         """The message's CDR bytes (a bytearray), patched in place; publish it as it is."""
         self.values = np.frombuffer(
-            self.buffer, dtype='<f8', count=markers.size, offset=offset).reshape(shape)
-        """Writable view, of `shape`, of the trailing float64 values inside `buffer`."""
+            self.buffer, dtype=dtype, count=markers.size, offset=offset).reshape(shape)
+        """Writable view, of `shape`, of the trailing numbers inside `buffer`."""
         self.values[:] = markers
         if (deserialize_message(self.serialized(), msg_type)
                 != deserialize_message(serialize_message(prototype), msg_type)):

@@ -1,0 +1,183 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Which contacts stand, judged per update, and what the standing ones say of the base.
+
+Held wrenches or joint efforts go through the stance trigger; slips count only in stance; leg
+odometry is fitted over the stance contacts.
+"""
+
+from dataclasses import dataclass
+import math
+from typing import Optional
+
+import numpy as np
+import pinocchio as pin
+
+from wbk_ros.core import (
+    ContactDetection,
+    Kinematics,
+    NonFiniteError,
+    RobotModel,
+    RobotState,
+)
+from wbk_ros.core.contacts import (
+    default_thresholds,
+    forces_from_efforts,
+    IN_CONTACT,
+    leg_odometry,
+    LegOdometry,
+    StanceTrigger,
+    UNKNOWN,
+)
+from wbk_ros.pipeline.config import Config
+from wbk_ros.wire.inputs import WrenchMessage, WrenchReader
+
+
+@dataclass
+class _HeldWrench:
+    """The last wrench of one contact: the force on the robot in a model frame, and its stamp."""
+
+    frame_id: int
+    force: np.ndarray
+    stamp_ns: int
+    stale: bool = False
+    """Counted once as stale; a newer wrench clears it."""
+
+
+class ContactTracker:
+    """
+    Per-contact stance, normal force and slip of one set of contact frames, and leg odometry.
+
+    Lives as long as the kinematics (contact frames, contact model) and the detection settings.
+    In `fixed` detection every contact is in contact and nothing is computed for it per update
+    but the slip check, which is one dot product while nothing slips.
+    """
+
+    def __init__(self, model: RobotModel, config: Config, with_leg_odometry: bool):
+        self.model = model
+        self.frames = tuple(config.contact_frames)
+        self.detection = config.contact_detection
+        self.rows = config.contact_model.rows
+        count = len(self.frames)
+        derived_on, derived_off = default_thresholds(
+            pin.computeTotalMass(model.pin_model), count)
+        self.trigger = StanceTrigger(count, config.contact_force_on or derived_on,
+                                     config.contact_force_off or derived_off)
+        if self.detection is ContactDetection.FIXED:
+            self.trigger.states[:] = IN_CONTACT
+        self.normal_forces = np.full(count, math.nan)
+        """Normal force [N] along world +z of each contact at the last update; NaN unknown."""
+        self.slipping = np.zeros(count, dtype=bool)
+        """In contact and faster than slip_threshold at the last update with velocities."""
+        self._any_slipping = False
+        self.slips = 0
+        """Slips since start: a contact in contact going above slip_threshold."""
+        self.with_leg_odometry = with_leg_odometry and model.floating_base and count > 0
+        self.leg: Optional[LegOdometry] = None
+        """Leg odometry of the last update (in base_frame); None when no contact stood."""
+        self._slip_squared = config.slip_threshold ** 2
+        self._stale_after_ns = int(config.odom_timeout * 1e9)
+        self._index = {frame: i for i, frame in enumerate(self.frames)}
+        self._readers = [WrenchReader() for _ in self.frames]
+        self._wrenches: list = [None] * count
+        self._frame_ids: dict = {}
+        self.stale_count = 0
+
+    @property
+    def states(self) -> np.ndarray:
+        """Each contact's state: 1 in contact, 0 not, 2 unknown."""
+        return self.trigger.states
+
+    @property
+    def measures_forces(self) -> bool:
+        """Tell whether normal forces are measured or estimated (wrench or effort detection)."""
+        return self.detection is not ContactDetection.FIXED
+
+    def take_wrench(self, frame: str, data: bytes, clock_ns) -> Optional[WrenchMessage]:
+        """
+        Hold a serialized WrenchStamped for contact `frame`; StateError or FrameError if unfit.
+
+        An unfit wrench makes its contact unknown until a good one comes; a wrench for a frame
+        that is no contact (any more) is ignored.
+        """
+        i = self._index.get(frame)
+        if i is None:
+            return None
+        self._wrenches[i] = None
+        msg = self._readers[i].read(data)
+        if not all(map(math.isfinite, msg.force)):
+            raise NonFiniteError(f'wrench for contact "{frame}" contains NaN or Inf')
+        frame_id = self._frame_ids.get(msg.frame_id)
+        if frame_id is None:
+            frame_id = self._frame_ids[msg.frame_id] = self.model.frame_id(
+                msg.frame_id, 'wrench frame')
+        stamp_ns = msg.sec * 1_000_000_000 + msg.nanosec or clock_ns()
+        self._wrenches[i] = _HeldWrench(frame_id, np.array(msg.force), stamp_ns)
+        return msg
+
+    def update(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> None:
+        """Judge stance, slips and leg odometry at the kinematics of a published update."""
+        if self.detection is ContactDetection.WRENCH:
+            self.trigger.update(self._wrench_forces(k, joint_stamp_ns))
+        elif self.detection is ContactDetection.EFFORT:
+            self.trigger.update(self._effort_forces(k, state))
+        if k.has_velocity:
+            self._check_slips(k.contact_residual())
+        if self.with_leg_odometry:
+            self.update_leg_odometry(k, state)
+
+    def update_leg_odometry(self, k: Kinematics, state: RobotState) -> None:
+        """Leg odometry of the stance contacts, in base_frame; None while none stands."""
+        self.leg = None
+        if not state.joint_velocities_complete:
+            return
+        jacobians = k.aligned_contact_jacobians()
+        stance = [jacobian for jacobian, s in zip(jacobians, self.trigger.states)
+                  if s == IN_CONTACT]
+        if not stance:
+            return
+        angular = state.v[3:6] if state.base_known else None
+        root = leg_odometry(stance, self.rows, state.v, angular)
+        to_base = state.base_from_root
+        self.leg = LegOdometry(to_base.dot(root.twist), to_base.dot(root.covariance).dot(
+            to_base.T), root.angular_from_contacts)
+
+    def _wrench_forces(self, k: Kinematics, joint_stamp_ns: int) -> list:
+        forces = self.normal_forces
+        oldest = joint_stamp_ns - self._stale_after_ns
+        for i, held in enumerate(self._wrenches):
+            if held is not None and held.stamp_ns < oldest:
+                if not held.stale:
+                    held.stale = True
+                    self.stale_count += 1
+                held = None
+            forces[i] = (math.nan if held is None
+                         else float(k.frame_rotation(held.frame_id)[2].dot(held.force)))
+        return [None if math.isnan(force) else force for force in forces]
+
+    def _effort_forces(self, k: Kinematics, state: RobotState) -> list:
+        forces = self.normal_forces
+        if not state.efforts_complete or not self.frames:
+            forces[:] = math.nan
+            return [None] * len(self.frames)
+        estimated = forces_from_efforts(k.aligned_contact_jacobians(), self.rows,
+                                        k.nonlinear_effects(), state.tau)
+        forces[:] = estimated[:, 2]
+        return forces.tolist()
+
+    def _check_slips(self, residual: np.ndarray) -> None:
+        """Mark contacts in contact moving faster than slip_threshold; count new slips."""
+        if residual.dot(residual) <= self._slip_squared and not self._any_slipping:
+            return
+        squared = np.square(residual.reshape(len(self.frames), -1)).sum(axis=1)
+        now = (squared > self._slip_squared) & (self.trigger.states == IN_CONTACT)
+        self.slips += int(np.count_nonzero(now & ~self.slipping))
+        self.slipping[:] = now
+        self._any_slipping = bool(now.any())
+
+    def forget(self) -> None:
+        """Drop held wrenches (time ran back): their contacts are unknown until new ones."""
+        self._wrenches = [None] * len(self.frames)
+        if self.measures_forces:
+            self.trigger.states[:] = UNKNOWN
