@@ -62,8 +62,9 @@ class WholeBodyKinematics:
             ('poses', self._pose_reader.poses), ('velocities', self._velocities),
             ('residual', self._residual), ('com', self._com[0]), ('com_velocity', self._com[1]))}
         """Read-only views handed out by Kinematics, made once."""
-        self._q = np.zeros(model.pin_model.nq)
-        """The configuration of the last update (Pinocchio's full one where mimics are driven)."""
+        self._q: Optional[np.ndarray] = None
+        """The configuration of the last update, as given (not copied): Pinocchio's full one
+        where mimics are driven here."""
         self._generation = 0
         self._poses_generation = self._com_generation = self._aligned_generation = -1
         self._aligned: list = []
@@ -78,8 +79,8 @@ class WholeBodyKinematics:
         """Compute the kinematics of configuration q and, if given, velocity v."""
         model, data, frame = self.model.pin_model, self.data, self.reference_frame
         coupling = self._coupling
-        self._q[:] = q if coupling is None else coupling.expand_q(q)
-        pin.computeJointJacobians(model, data, self._q)
+        self._q = q = q if coupling is None else coupling.expand_q(q)
+        pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
         jacobians = self._jacobians
         for k, frame_id in enumerate(self._contact_ids):

@@ -58,6 +58,10 @@ class ContactTracker:
         self.model = model
         self.frames = tuple(config.contact_frames)
         self.detection = config.contact_detection
+        self.measures_forces = self.detection is not ContactDetection.FIXED
+        """Normal forces are measured (wrench) or estimated (effort); else all stand."""
+        self._forces = {ContactDetection.WRENCH: self._wrench_forces,
+                        ContactDetection.EFFORT: self._effort_forces}.get(self.detection)
         self.rows = config.contact_model.rows
         count = len(self.frames)
         derived_on, derived_off = default_thresholds(
@@ -68,14 +72,17 @@ class ContactTracker:
             self.trigger.states[:] = IN_CONTACT
         self.normal_forces = np.full(count, math.nan)
         """Normal force [N] along world +z of each contact at the last update; NaN unknown."""
-        self.slipping = np.zeros(count, dtype=bool)
+        self.slipping = (False,) * count
         """In contact and faster than slip_threshold at the last update with velocities."""
         self._any_slipping = False
+        self._rows_of = [slice(i * self.rows, (i + 1) * self.rows) for i in range(count)]
+        """Each contact's entries in the stacked residual."""
         self.slips = 0
         """Slips since start: a contact in contact going above slip_threshold."""
         self.with_leg_odometry = with_leg_odometry and model.floating_base and count > 0
         self.leg: Optional[LegOdometry] = None
         """Leg odometry of the last update (in base_frame); None when no contact stood."""
+        self._slip_threshold = config.slip_threshold
         self._slip_squared = config.slip_threshold ** 2
         self._stale_after_ns = int(config.odom_timeout * 1e9)
         self._index = {frame: i for i, frame in enumerate(self.frames)}
@@ -88,11 +95,6 @@ class ContactTracker:
     def states(self) -> np.ndarray:
         """Each contact's state: 1 in contact, 0 not, 2 unknown."""
         return self.trigger.states
-
-    @property
-    def measures_forces(self) -> bool:
-        """Tell whether normal forces are measured or estimated (wrench or effort detection)."""
-        return self.detection is not ContactDetection.FIXED
 
     def take_wrench(self, frame: str, data: bytes, clock_ns) -> Optional[WrenchMessage]:
         """
@@ -118,10 +120,8 @@ class ContactTracker:
 
     def update(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> None:
         """Judge stance, slips and leg odometry at the kinematics of a published update."""
-        if self.detection is ContactDetection.WRENCH:
-            self.trigger.update(self._wrench_forces(k, joint_stamp_ns))
-        elif self.detection is ContactDetection.EFFORT:
-            self.trigger.update(self._effort_forces(k, state))
+        if self._forces is not None:
+            self.trigger.update(self._forces(k, state, joint_stamp_ns))
         if k.has_velocity:
             self._check_slips(k.contact_residual())
         if self.with_leg_odometry:
@@ -143,7 +143,7 @@ class ContactTracker:
         self.leg = LegOdometry(to_base.dot(root.twist), to_base.dot(root.covariance).dot(
             to_base.T), root.angular_from_contacts)
 
-    def _wrench_forces(self, k: Kinematics, joint_stamp_ns: int) -> list:
+    def _wrench_forces(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> list:
         forces = self.normal_forces
         oldest = joint_stamp_ns - self._stale_after_ns
         for i, held in enumerate(self._wrenches):
@@ -156,7 +156,7 @@ class ContactTracker:
                          else float(k.frame_rotation(held.frame_id)[2].dot(held.force)))
         return [None if math.isnan(force) else force for force in forces]
 
-    def _effort_forces(self, k: Kinematics, state: RobotState) -> list:
+    def _effort_forces(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> list:
         forces = self.normal_forces
         if not state.efforts_complete or not self.frames:
             forces[:] = math.nan
@@ -167,14 +167,28 @@ class ContactTracker:
         return forces.tolist()
 
     def _check_slips(self, residual: np.ndarray) -> None:
-        """Mark contacts in contact moving faster than slip_threshold; count new slips."""
-        if residual.dot(residual) <= self._slip_squared and not self._any_slipping:
+        """
+        Mark contacts in contact moving faster than slip_threshold; count new slips.
+
+        One dot product decides while nothing moves that fast; the per-contact norms are then
+        taken on Python floats, cheaper than numpy calls on a few numbers.
+        """
+        if residual.dot(residual) <= self._slip_squared:
+            if self._any_slipping:
+                self._mark_slipping((False,) * len(self.frames))
             return
-        squared = np.square(residual.reshape(len(self.frames), -1)).sum(axis=1)
-        now = (squared > self._slip_squared) & (self.trigger.states == IN_CONTACT)
-        self.slips += int(np.count_nonzero(now & ~self.slipping))
-        self.slipping[:] = now
-        self._any_slipping = bool(now.any())
+        values, threshold = residual.tolist(), self._slip_threshold
+        now = tuple(math.hypot(*values[rows]) > threshold for rows in self._rows_of)
+        if self.measures_forces:
+            now = tuple(fast and state == IN_CONTACT
+                        for fast, state in zip(now, self.trigger.states.tolist()))
+        if now != self.slipping:
+            self._mark_slipping(now)
+
+    def _mark_slipping(self, now: tuple) -> None:
+        self.slips += sum(1 for fast, was in zip(now, self.slipping) if fast and not was)
+        self.slipping = now
+        self._any_slipping = any(now)
 
     def forget(self) -> None:
         """Drop held wrenches (time ran back): their contacts are unknown until new ones."""
