@@ -22,8 +22,9 @@ setup(
         ('share/' + PACKAGE, ['package.xml']),
         ('share/' + PACKAGE + '/config', glob('config/*')),
     ],
-    ext_modules=[Extension(PACKAGE + '.core._placements', ['wbk_ros/core/_placements.c'],
-                           extra_compile_args=['-O2'])],
+    ext_modules=[Extension(PACKAGE + f'.core.{name}', [f'wbk_ros/core/{name}.c'],
+                           extra_compile_args=['-O2'])
+                 for name in ('_placements', '_normal_equations')],
     install_requires=['setuptools'],
     zip_safe=False,
     maintainer='wbk_ros developers',

@@ -62,6 +62,27 @@ def median_us(function, repeat: int = 2000, rounds: int = 5) -> float:
     return float(min(medians) * 1e6)
 
 
+def interleaved_us(functions: list, repeat: int = 2000, rounds: int = 5) -> list:
+    """
+    Time of one call of each function [us], their rounds interleaved: the lowest round medians.
+
+    A floor and what is measured against it then share the machine's quiet and noisy spells.
+    """
+    for function in functions:
+        for _ in range(50):
+            function()
+    samples = np.empty(max(repeat // rounds, 1))
+    medians = [[] for _ in functions]
+    for _ in range(rounds):
+        for function, kept in zip(functions, medians):
+            for i in range(len(samples)):
+                started = time.perf_counter()
+                function()
+                samples[i] = time.perf_counter() - started
+            kept.append(np.median(samples))
+    return [float(min(kept) * 1e6) for kept in medians]
+
+
 def inputs(model, seed=1):
     q, v = random_state(model, np.random.default_rng(seed))
     names, positions, velocities = joint_values(model, q, v)
@@ -82,8 +103,8 @@ def floor_us(model, q, v, contacts) -> float:
     return median_us(run)
 
 
-def contacts_floor_us(model, q, v, contacts) -> float:
-    """Time the contact-detection floor: the same FK and Jacobians, plus the RNEA term."""
+def contacts_floor(model, q, v, contacts):
+    """Return the contact-detection floor: the same FK and Jacobians, plus the RNEA term."""
     pin_model, data = model.pin_model, model.pin_model.createData()
     ids = [model.frame_id(c) for c in contacts]
     frame = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
@@ -95,7 +116,7 @@ def contacts_floor_us(model, q, v, contacts) -> float:
         for i in ids:
             pin.getFrameJacobian(pin_model, data, i, frame) @ v
         pin.nonLinearEffects(pin_model, data, q, v)
-    return median_us(run)
+    return run
 
 
 def efforts_of(model, q, v, names, contacts) -> list:
@@ -110,8 +131,25 @@ def efforts_of(model, q, v, names, contacts) -> list:
     return [float(tau[model.joint_slots[name].idx_v]) for name in names]
 
 
-CONTACT_DETECTION = {'contact_detection': 'effort', 'publish_leg_odometry': True}
-"""The contact-detection row's settings: stance from efforts, and leg odometry."""
+CONTACT_DETECTION = {'contact_detection': 'effort', 'publish_leg_odometry': True,
+                     'contact_model': 'surface'}
+"""The contact-detection row's settings: stance from efforts, and leg odometry (Talos stands on
+flat soles: surface contacts)."""
+
+
+def standing_inputs(model, contacts, seed=1):
+    """Draw a random state whose legs keep the contact soles still, as stance feet are."""
+    q, v = random_state(model, np.random.default_rng(seed))
+    data = model.pin_model.createData()
+    for contact in contacts:
+        jacobian = pin.computeFrameJacobian(model.pin_model, data, q, model.frame_id(contact),
+                                            pin.ReferenceFrame.LOCAL)
+        leg = 6 + np.flatnonzero(np.abs(jacobian[:, 6:]).sum(axis=0) > 1e-12)
+        others = np.setdiff1d(np.arange(model.nv), leg)
+        v[leg] = np.linalg.lstsq(jacobian[:, leg], -jacobian[:, others] @ v[others],
+                                 rcond=None)[0]
+    names, positions, velocities = joint_values(model, q, v)
+    return q, v, names, np.array(positions), np.array(velocities)
 
 
 def core_us(model, q, v, names, positions, velocities, contacts) -> float:
@@ -146,8 +184,12 @@ def seed_us(model, q, v, contacts, tree) -> tuple:
 
 
 def node_us(model_path, q, v, names, positions, velocities, contacts, updates: int,
-            parameters: dict = None, efforts: list = ()) -> tuple:
-    """Node update per call of the JointState callback, and RSS growth over many updates."""
+            parameters: dict = None, efforts: list = (), floor=None) -> tuple:
+    """
+    Node update per call of the JointState callback, and RSS growth over many updates.
+
+    With a `floor` function, the floor is timed interleaved with the node and returned third.
+    """
     import rclpy
     from rclpy.serialization import serialize_message
     from rclpy.parameter import Parameter
@@ -162,7 +204,10 @@ def node_us(model_path, q, v, names, positions, velocities, contacts, updates: i
     message = joint_state(names, positions, velocities)
     message.effort = list(efforts)
     msg = serialize_message(message)
-    per_update = median_us(lambda: on_joint_state(msg))
+    if floor is None:
+        per_update = median_us(lambda: on_joint_state(msg))
+    else:
+        per_update, floor = interleaved_us([lambda: on_joint_state(msg), floor])
     for _ in range(1000):
         on_joint_state(msg)
     rss_start = rss_mb()
@@ -171,17 +216,29 @@ def node_us(model_path, q, v, names, positions, velocities, contacts, updates: i
     growth = rss_mb() - rss_start
     node.destroy_node()
     rclpy.shutdown()
-    return per_update, growth
+    return (per_update, growth) if floor is None else (per_update, growth, floor)
+
+
+def node_residual_norms(model, q, v, contacts) -> list:
+    """Return |J_c v| of each contact at (q, v): the standing inputs keep them at zero."""
+    k = WholeBodyKinematics(model, contact_frames=contacts, contact_model='surface').update(q, v)
+    return np.linalg.norm(k.contact_residual().reshape(len(contacts), -1), axis=1).tolist()
 
 
 def contacts_row() -> dict:
-    """Node update on Talos with stance from efforts and leg odometry, against its own floor."""
+    """
+    Time the node on Talos with stance from efforts and leg odometry, against its own floor.
+
+    The floor is timed interleaved with the node.
+    """
     path, _, contacts = ROBOTS['talos']
     model = RobotModel.from_file(robot_urdf(path))
-    q, v, names, positions, velocities = inputs(model)
-    floor = contacts_floor_us(model, q, v, contacts[:2])
-    node, _ = node_us(robot_urdf(path), q, v, names, positions, velocities, contacts[:2], 2_000,
-                      CONTACT_DETECTION, efforts_of(model, q, v, names, contacts[:2]))
+    q, v, names, positions, velocities = standing_inputs(model, contacts[:2])
+    efforts = efforts_of(model, q, v, names, contacts[:2])
+    node, _, floor = node_us(robot_urdf(path), q, v, names, positions, velocities, contacts[:2],
+                             2_000, CONTACT_DETECTION, efforts,
+                             contacts_floor(model, q, v, contacts[:2]))
+    assert all(n < 1e-9 for n in node_residual_norms(model, q, v, contacts[:2]))
     return {'floor_us': floor, 'node_us': node, 'node/floor': node / floor}
 
 
@@ -249,19 +306,21 @@ def end_to_end_stage(seconds: float = END_TO_END_SECONDS) -> dict:
     Stage 5 on Talos, 2 contacts: node and relay under both executors, the raw relay once.
 
     The contact-detection setting runs beside the default one, against a relay of the same
-    joint states (efforts included).
+    joint states (efforts included) of a state whose soles stand still.
     """
     from wbk_ros.node.executors import DEFAULT_EXECUTOR
     path, _, contacts = ROBOTS['talos']
     model = RobotModel.from_file(robot_urdf(path))
-    q, v, names, positions, velocities = inputs(model)
-    efforts = efforts_of(model, q, v, names, contacts[:2])
+    default = inputs(model)
+    standing = standing_inputs(model, contacts[:2])
+    efforts = efforts_of(model, *standing[:3], contacts[:2])
     runs = [(kind, DEFAULT_EXECUTOR, '') for kind in ('relay', 'node')] * DEFAULT_ROUNDS
     runs.append(('raw relay', DEFAULT_EXECUTOR, ''))
     runs += [(kind, 'single', '') for kind in ('relay', 'node') if DEFAULT_EXECUTOR != 'single']
     runs += [(kind, DEFAULT_EXECUTOR, ' effort') for kind in ('relay', 'node')]
     rounds: dict = {}
     for kind, executor, setting in runs:
+        q, v, names, positions, velocities = standing if setting else default
         driver_inputs = (list(names), positions.tolist(), velocities.tolist(),
                          odometry(q[:7], v[:6], 'base_link'), efforts if setting else [])
         rounds.setdefault(f'{kind} {executor}{setting}', []).append(end_to_end.run(

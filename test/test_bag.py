@@ -17,6 +17,8 @@ from ros_harness import Harness, LATCHED
 from wbk_ros.bag.main import main as wbk_bag
 from wbk_ros.bag.report import DPI, PANEL_INCHES
 from wbk_ros.core import RobotModel
+from wbk_ros.demo.gait import STEP_PERIOD
+from wbk_ros.demo.record import record
 from wbk_ros.pipeline import outputs
 
 ROBOTS = {'talos': (TALOS, ['left_sole_link', 'right_sole_link']),
@@ -200,6 +202,36 @@ def test_report_png_has_a_panel_per_contact_and_csv_holds_the_bag_numbers(tmp_pa
                                      for row in rows for c in contacts]), axis=1)
     assert summary[0].endswith('slip events') or 'slip events:' in summary[0]
     assert f'worst stance slip {norms.reshape(-1, 2)[:, 0].max():.3g} m/s' in summary[0]
+
+
+def in_contact_s(summary: str) -> float:
+    return float(summary.split('in contact ')[1].split(' s,')[0])
+
+
+def test_the_walking_demo_slips_only_where_its_stance_sole_slides(tmp_path, capsys):
+    bag = tmp_path / 'walk'
+    record(bag, 3 * STEP_PERIOD, 200.0, slip_step=2)
+    summaries = {}
+    for detection in ('fixed', 'wrench'):
+        assert wbk_bag([str(bag), '-o', str(tmp_path / detection), '-p',
+                        'contact_frames:=[l_sole, r_sole]', '-p',
+                        f'contact_detection:={detection}', '--csv',
+                        str(tmp_path / f'{detection}.csv')]) == 0
+        summaries[detection] = capsys.readouterr().out.splitlines()
+    fixed_left, fixed_right = summaries['fixed']
+    left, right = summaries['wrench']
+    assert ' 0 slip events' not in fixed_right
+    assert in_contact_s(right) == pytest.approx(STEP_PERIOD, abs=0.01)
+    assert in_contact_s(left) == pytest.approx(2 * STEP_PERIOD, abs=0.01)
+    assert right.endswith(' 0 slip events') and ' 1 slip events: 1.6' in left
+    with open(tmp_path / 'wrench.csv') as stream:
+        rows = list(csv.DictReader(stream))
+    seconds = (np.array([int(row['log_time_ns']) for row in rows]) - int(rows[0]['log_time_ns'])
+               ) * 1e-9
+    states = np.array([int(row['l_sole.state']) for row in rows])
+    assert np.array_equal(states == 1, (seconds // STEP_PERIOD) % 2 == 0)
+    out = read_bag(tmp_path / 'wrench')
+    assert len(out['/wbk/contact_states']) == len(rows)
 
 
 def test_help_documents_every_option():

@@ -2,6 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """Inputs read from CDR bytes against rclpy's own deserialization of the same bytes."""
 
+from geometry_msgs.msg import WrenchStamped
 from hypothesis import given, settings, strategies as st
 from messages import odometry
 from nav_msgs.msg import Odometry
@@ -10,7 +11,7 @@ import pytest
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 from wbk_ros.wire.cdr import MalformedMessageError
-from wbk_ros.wire.inputs import JointStateReader, OdometryReader
+from wbk_ros.wire.inputs import JointStateReader, OdometryReader, WrenchReader
 
 FLOATS = st.floats(allow_nan=False, width=64)
 TEXT = st.text(max_size=30)
@@ -39,14 +40,46 @@ def assert_reads_as_rclpy(reader: JointStateReader, msg: JointState) -> None:
     assert got.names == tuple(expected.name)
     np.testing.assert_array_equal(got.positions, np.array(expected.position))
     np.testing.assert_array_equal(got.velocities, np.array(expected.velocity))
+    if reader.with_efforts:
+        np.testing.assert_array_equal(got.efforts, np.array(expected.effort))
+    else:
+        assert got.efforts == ()
 
 
 @settings(max_examples=300, deadline=None)
-@given(st.lists(joint_states(), min_size=1, max_size=4))
-def test_joint_states_read_as_rclpy_reads_them(messages):
-    reader = JointStateReader()
+@given(st.lists(joint_states(), min_size=1, max_size=4), st.booleans())
+def test_joint_states_read_as_rclpy_reads_them(messages, with_efforts):
+    reader = JointStateReader(with_efforts)
     for msg in messages + messages[:1]:
         assert_reads_as_rclpy(reader, msg)
+
+
+def wrench(frame, stamp, force, torque) -> WrenchStamped:
+    msg = WrenchStamped()
+    msg.header.frame_id = frame
+    msg.header.stamp.sec, msg.header.stamp.nanosec = stamp
+    (msg.wrench.force.x, msg.wrench.force.y, msg.wrench.force.z) = force
+    (msg.wrench.torque.x, msg.wrench.torque.y, msg.wrench.torque.z) = torque
+    return msg
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.builds(wrench, st.sampled_from(['', 'l_sole', 'l_sol', 'ft_sensor_frame']),
+                          st.tuples(st.integers(-2**31, 2**31 - 1),
+                                    st.integers(0, 999_999_999)),
+                          st.tuples(FLOATS, FLOATS, FLOATS), st.tuples(FLOATS, FLOATS, FLOATS)),
+                min_size=1, max_size=5))
+def test_wrenches_read_as_rclpy_reads_them(messages):
+    reader = WrenchReader()
+    for msg in messages:
+        data = serialize_message(msg)
+        expected = deserialize_message(data, WrenchStamped)
+        got = reader.read(data)
+        assert (got.sec, got.nanosec, got.frame_id) == (
+            expected.header.stamp.sec, expected.header.stamp.nanosec, expected.header.frame_id)
+        force, torque = expected.wrench.force, expected.wrench.torque
+        assert got.force == (force.x, force.y, force.z)
+        assert got.torque == (torque.x, torque.y, torque.z)
 
 
 @settings(max_examples=200, deadline=None)
@@ -120,7 +153,8 @@ def test_odometry_naming_other_frames_of_the_same_length_is_read_afresh():
 @pytest.mark.parametrize('msg, read', [
     (JointState(name=['left', 'right'], position=[1.0, 2.0], velocity=[3.0, 4.0]),
      JointStateReader().read),
-    (Odometry(child_frame_id='base_link'), OdometryReader().read)])
+    (Odometry(child_frame_id='base_link'), OdometryReader().read),
+    (wrench('l_sole', (1, 2), (1.0, 2.0, 3.0), (4.0, 5.0, 6.0)), WrenchReader().read)])
 def test_every_truncation_is_refused_as_malformed(msg, read):
     data = serialize_message(msg)
     refused = 0
@@ -135,7 +169,8 @@ def test_every_truncation_is_refused_as_malformed(msg, read):
 
 @pytest.mark.parametrize('msg, reader', [
     (JointState(name=['left'], position=[1.0], velocity=[3.0]), JointStateReader),
-    (Odometry(child_frame_id='base_link'), OdometryReader)])
+    (Odometry(child_frame_id='base_link'), OdometryReader),
+    (WrenchStamped(), WrenchReader)])
 def test_a_big_endian_payload_is_refused_not_misread(msg, reader):
     data = serialize_message(msg)
     read = reader().read

@@ -153,7 +153,7 @@ class BagRun:
         encoder = self.processor.encoder
         if encoder is not None and encoder.has_residual:
             self.record.add(log_ns, encoder.residual.values, encoder.com_values,
-                            encoder.com_velocity_values)
+                            encoder.com_velocity_values, encoder.contacts.states)
 
     def _progress(self):
         total, seconds = self.bag.message_count({*self.topics.values(), *self.wrenches})

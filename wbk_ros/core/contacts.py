@@ -7,10 +7,15 @@ Stance is a Schmitt trigger on each contact's normal force; the forces may come 
 efforts (quasi-static); leg odometry is the base twist that brings the stance contacts to rest.
 """
 
-from dataclasses import dataclass
-from typing import Optional, Sequence
+from typing import NamedTuple, Optional, Sequence
 
+import eigenpy
 import numpy as np
+
+try:
+    from wbk_ros.core import _normal_equations
+except ImportError:
+    _normal_equations = None
 
 NOT_IN_CONTACT, IN_CONTACT, UNKNOWN = 0, 1, 2
 """Contact states as `~/contact_states` carries them."""
@@ -22,7 +27,9 @@ rows fit exactly (no redundancy to judge agreement by)."""
 UNMEASURED_VARIANCE = 1e6
 """Variance of a leg odometry component the contacts do not determine (taken from odometry)."""
 RANK_TOLERANCE = 1e-9
-"""Singular values below this share of the largest count as zero."""
+"""Pivots below this share of the largest count as zero (rank of the base block)."""
+IDENTITY = {3: np.eye(3), 6: np.eye(6)}
+UNMEASURED = np.eye(3) * UNMEASURED_VARIANCE
 
 
 def default_thresholds(mass: float, contacts: int, gravity: float = 9.81) -> tuple:
@@ -56,24 +63,34 @@ class StanceTrigger:
         return states
 
 
-def forces_from_efforts(jacobians: Sequence[np.ndarray], rows: int, effects: np.ndarray,
-                        efforts: np.ndarray) -> np.ndarray:
+def stack_rows(jacobians: Sequence[np.ndarray], rows: int) -> np.ndarray:
+    """Stack the first `rows` rows of each 6 x nv Jacobian: the (rows * k, nv) J_c."""
+    return np.concatenate([jacobian[:rows] for jacobian in jacobians])
+
+
+def forces_from_efforts(stacked: np.ndarray, rows: int, effects: np.ndarray,
+                        efforts: np.ndarray, normal: Optional[np.ndarray] = None) -> np.ndarray:
     """
     Contact forces (contacts, rows) that explain the joint efforts quasi-statically.
 
     On the joint rows, `tau = h(q, v) - sum_i J_i^T f_i`; solved for all f_i together in least
-    squares. With LOCAL_WORLD_ALIGNED Jacobians each f_i is the force (then torque) on the robot
-    at the contact frame's origin in world axes: its normal force is f_i[2].
+    squares, `stacked` being the contacts' stacked J_c (C-contiguous). With LOCAL_WORLD_ALIGNED
+    Jacobians each f_i is the force (then torque) on the robot at the contact frame's origin in
+    world axes: its normal force is f_i[2], written into `normal` if given. The normal equations
+    are solved in one compiled call (`_normal_equations.c`); contacts the joints cannot tell
+    apart, or a tree the helper was not built in, take Eigen's pivoting QR.
     """
-    if not jacobians:
-        return np.zeros((0, rows))
-    stacked = np.vstack([jacobian[:rows, 6:] for jacobian in jacobians])
-    forces = np.linalg.lstsq(stacked.T, effects[6:] - efforts[6:], rcond=None)[0]
-    return forces.reshape(len(jacobians), rows)
+    normal = np.empty(len(stacked) // rows) if normal is None else normal
+    if _normal_equations is not None:
+        forces = np.empty(len(stacked))
+        if _normal_equations.forces(stacked, effects, efforts, rows, forces, normal):
+            return forces.reshape(-1, rows)
+    forces = eigenpy.ColPivHouseholderQR(stacked[:, 6:].T).solve(effects[6:] - efforts[6:])
+    normal[:] = forces[2::rows]
+    return forces.reshape(-1, rows)
 
 
-@dataclass(frozen=True)
-class LegOdometry:
+class LegOdometry(NamedTuple):
     """A base twist [linear; angular] in the root joint frame, with its 6 x 6 covariance."""
 
     twist: np.ndarray
@@ -82,37 +99,64 @@ class LegOdometry:
     """False where the stance rows do not fix the angular velocity (taken from odometry)."""
 
 
-def leg_odometry(jacobians: Sequence[np.ndarray], rows: int, v: np.ndarray,
-                 angular: Optional[np.ndarray] = None) -> LegOdometry:
+def leg_odometry(stacked: np.ndarray, rows: int, v: np.ndarray,
+                 angular: Optional[np.ndarray] = None, out: Optional[LegOdometry] = None
+                 ) -> LegOdometry:
     """
     Solve `J_c v = 0` over the stance contacts' rows for the base block, joint velocities given.
 
-    `jacobians` are the stance contacts' 6 x nv Jacobians in LOCAL or LOCAL_WORLD_ALIGNED (the
-    least-squares fit is the same in both: each contact's rows only turn). Where they do not
-    determine the angular velocity (one point contact, or two), `angular` [rad/s, root frame;
-    None: unknown, taken as 0] is used and its variance is UNMEASURED_VARIANCE. The variance of
-    the rest is the fit's residual variance (how well the contacts agree) times (A^T A)^-1.
+    `stacked` is the stance contacts' J_c in LOCAL or LOCAL_WORLD_ALIGNED (the least-squares fit
+    is the same in both: each contact's rows only turn). Where it does not determine the angular
+    velocity (one or two point contacts, or points on one line), `angular` [rad/s, root frame;
+    None: unknown, taken as 0] is used and its variance is UNMEASURED_VARIANCE. The covariance
+    of the rest is the fit's residual variance (how well the contacts agree) times (A^T A)^-1.
+    `out` lends its twist and covariance arrays to write into.
     """
-    stacked = np.vstack([jacobian[:rows] for jacobian in jacobians])
-    base, joints = stacked[:, :6], stacked[:, 6:].dot(v[6:])
-    singular = np.linalg.svd(base, compute_uv=False)
-    covariance = np.zeros((6, 6))
-    if len(singular) == 6 and singular[-1] > RANK_TOLERANCE * singular[0]:
-        twist, covariance[:] = _fit(base, -joints)
+    twist, covariance = (np.zeros(6), np.zeros((6, 6))) if out is None else out[:2]
+    if (rows == 6 or len(stacked) >= 9) and _fit(stacked, v, None, twist, covariance):
         return LegOdometry(twist, covariance, True)
-    omega = np.zeros(3) if angular is None else np.asarray(angular, dtype=float)
-    linear, covariance[:3, :3] = _fit(base[:, :3], -joints - base[:, 3:].dot(omega))
-    covariance[3:, 3:] = np.eye(3) * UNMEASURED_VARIANCE
-    return LegOdometry(np.concatenate([linear, omega]), covariance, False)
+    omega = np.zeros(3) if angular is None else np.ascontiguousarray(angular, dtype=float)
+    _fit(stacked, v, omega, twist, covariance)
+    return LegOdometry(twist, covariance, False)
 
 
-def _fit(matrix: np.ndarray, target: np.ndarray) -> tuple:
-    """Least squares of `matrix x = target` (full column rank): x and its covariance."""
-    u, singular, vt = np.linalg.svd(matrix, full_matrices=False)
-    x = vt.T.dot(u.T.dot(target) / singular)
-    redundancy = matrix.shape[0] - matrix.shape[1]
-    residual = matrix.dot(x) - target
-    variance = VELOCITY_VARIANCE_FLOOR
-    if redundancy > 0:
-        variance = max(residual.dot(residual) / redundancy, variance)
-    return x, (vt.T / singular ** 2).dot(vt) * variance
+def _fit(stacked: np.ndarray, v: np.ndarray, angular: Optional[np.ndarray], twist: np.ndarray,
+         covariance: np.ndarray) -> bool:
+    """
+    Fit the base block (or its linear part, `angular` given) into twist and covariance.
+
+    False where the rows do not determine the unknowns. One compiled call where the helper is
+    built; Eigen's Cholesky otherwise.
+    """
+    if _normal_equations is not None:
+        return _normal_equations.base_twist(stacked, v, angular, VELOCITY_VARIANCE_FLOOR,
+                                            UNMEASURED_VARIANCE, twist, covariance)
+    inverse, rss = _fit_by_eigen(stacked, v, angular, twist)
+    if inverse is None:
+        return False
+    unknowns = len(inverse)
+    redundancy = len(stacked) - unknowns
+    variance = max(rss / redundancy, VELOCITY_VARIANCE_FLOOR) if redundancy > 0 else \
+        VELOCITY_VARIANCE_FLOOR
+    covariance[:unknowns, :unknowns] = inverse * variance
+    if angular is not None:
+        covariance[3:, 3:] = UNMEASURED
+    return True
+
+
+def _fit_by_eigen(stacked: np.ndarray, v: np.ndarray, angular: Optional[np.ndarray],
+                  twist: np.ndarray) -> tuple:
+    """Fit without the helper, into twist: ((A^T A)^-1 or None where singular, residual sum)."""
+    moved = stacked[:, 6:].dot(v[6:])
+    if angular is None:
+        matrix = stacked[:, :6]
+    else:
+        matrix, twist[3:] = stacked[:, :3], angular
+        moved = moved + stacked[:, 3:6].dot(angular)
+    normal = eigenpy.LLT(matrix.T.dot(matrix))
+    if normal.rcond() <= RANK_TOLERANCE:
+        return None, 0.0
+    columns = matrix.shape[1]
+    twist[:columns] = -normal.solve(matrix.T.dot(moved))
+    residual = matrix.dot(twist[:columns]) + moved
+    return normal.solve(IDENTITY[columns]), float(residual.dot(residual))

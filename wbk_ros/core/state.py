@@ -139,9 +139,9 @@ class RobotState:
         return self._efforts_complete
 
     @property
-    def base_from_root(self) -> np.ndarray:
-        """6 x 6 motion transform of a twist from the root joint frame to `base_frame`."""
-        return self._base_M_root.action
+    def base_from_root(self) -> Optional[np.ndarray]:
+        """Return the twist transform (6 x 6) from root joint to `base_frame`; None if the same."""
+        return None if self._base_is_root else self._base_M_root.action
 
     @property
     def has_velocity(self) -> bool:

@@ -27,6 +27,8 @@ from wbk_ros.core.contacts import (
     IN_CONTACT,
     leg_odometry,
     LegOdometry,
+    NOT_IN_CONTACT,
+    stack_rows,
     StanceTrigger,
     UNKNOWN,
 )
@@ -60,8 +62,8 @@ class ContactTracker:
         self.detection = config.contact_detection
         self.measures_forces = self.detection is not ContactDetection.FIXED
         """Normal forces are measured (wrench) or estimated (effort); else all stand."""
-        self._forces = {ContactDetection.WRENCH: self._wrench_forces,
-                        ContactDetection.EFFORT: self._effort_forces}.get(self.detection)
+        self._judge = {ContactDetection.WRENCH: self._wrench_forces,
+                       ContactDetection.EFFORT: self._effort_forces}.get(self.detection)
         self.rows = config.contact_model.rows
         count = len(self.frames)
         derived_on, derived_off = default_thresholds(
@@ -89,7 +91,24 @@ class ContactTracker:
         self._readers = [WrenchReader() for _ in self.frames]
         self._wrenches: list = [None] * count
         self._frame_ids: dict = {}
+        self._leg = LegOdometry(np.zeros(6), np.zeros((6, 6)), True)
+        """The arrays each update's leg odometry is written into."""
+        self._stacked: tuple = (None, None)
+        """(Kinematics, its stacked J_c): shared by the effort forces and leg odometry."""
         self.stale_count = 0
+
+    def keep_in(self, states: np.ndarray, forces: Optional[np.ndarray]) -> None:
+        """
+        Keep the states (uint8) and normal forces in the given arrays from now on.
+
+        The encoder hands over its messages' own number blocks: an update then writes its
+        states and forces straight into the bytes that are sent.
+        """
+        states[:] = self.trigger.states
+        self.trigger.states = states
+        if forces is not None:
+            forces[:] = self.normal_forces
+            self.normal_forces = forces
 
     @property
     def states(self) -> np.ndarray:
@@ -120,28 +139,37 @@ class ContactTracker:
 
     def update(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> None:
         """Judge stance, slips and leg odometry at the kinematics of a published update."""
-        if self._forces is not None:
-            self.trigger.update(self._forces(k, state, joint_stamp_ns))
+        if self._judge is not None:
+            self.trigger.update(self._judge(k, state, joint_stamp_ns))
         if k.has_velocity:
             self._check_slips(k.contact_residual())
         if self.with_leg_odometry:
             self.update_leg_odometry(k, state)
+
+    def _stacked_jacobian(self, k: Kinematics) -> np.ndarray:
+        """Return this update's contact J_c in LOCAL_WORLD_ALIGNED, stacked once."""
+        if self._stacked[0] is not k:
+            self._stacked = (k, stack_rows(k.aligned_contact_jacobians(), self.rows))
+        return self._stacked[1]
 
     def update_leg_odometry(self, k: Kinematics, state: RobotState) -> None:
         """Leg odometry of the stance contacts, in base_frame; None while none stands."""
         self.leg = None
         if not state.joint_velocities_complete:
             return
-        jacobians = k.aligned_contact_jacobians()
-        stance = [jacobian for jacobian, s in zip(jacobians, self.trigger.states)
-                  if s == IN_CONTACT]
-        if not stance:
-            return
+        stacked = self._stacked_jacobian(k)
+        if self.measures_forces:
+            states = self.trigger.states.tolist()
+            if IN_CONTACT not in states:
+                return
+            if NOT_IN_CONTACT in states or UNKNOWN in states:
+                stacked = stacked[np.repeat(self.trigger.states == IN_CONTACT, self.rows)]
         angular = state.v[3:6] if state.base_known else None
-        root = leg_odometry(stance, self.rows, state.v, angular)
+        leg = leg_odometry(stacked, self.rows, state.v, angular, self._leg)
         to_base = state.base_from_root
-        self.leg = LegOdometry(to_base.dot(root.twist), to_base.dot(root.covariance).dot(
-            to_base.T), root.angular_from_contacts)
+        self.leg = leg if to_base is None else LegOdometry(
+            to_base.dot(leg.twist), to_base.dot(leg.covariance).dot(to_base.T),
+            leg.angular_from_contacts)
 
     def _wrench_forces(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> list:
         forces = self.normal_forces
@@ -161,9 +189,8 @@ class ContactTracker:
         if not state.efforts_complete or not self.frames:
             forces[:] = math.nan
             return [None] * len(self.frames)
-        estimated = forces_from_efforts(k.aligned_contact_jacobians(), self.rows,
-                                        k.nonlinear_effects(), state.tau)
-        forces[:] = estimated[:, 2]
+        forces_from_efforts(self._stacked_jacobian(k), self.rows, k.nonlinear_effects(),
+                            state.tau, forces)
         return forces.tolist()
 
     def _check_slips(self, residual: np.ndarray) -> None:

@@ -76,8 +76,10 @@ class OutputEncoder:
         """The last update had velocities, so `residual` holds its J_c v."""
         send[outputs.LINK_NAMES](
             serialize_message(conversions.link_names_message(kinematics.link_names)))
-        if not self.contacts.measures_forces:
-            self._write_states()
+        measured = self.contacts.measures_forces
+        self.contacts.keep_in(self.states.values, self.forces.values if measured else None)
+        if not measured:
+            self._send_states(self.states.buffer)
 
     def _contact_outputs(self, sink: Sink, contacts: int) -> list:
         """Open the normal-force and leg-odometry outputs where the tracker computes them."""
@@ -94,10 +96,6 @@ class OutputEncoder:
             self._send_leg_odometry = sink.add(outputs.LEG_ODOMETRY)
             opened.append(outputs.LEG_ODOMETRY)
         return opened
-
-    def _write_states(self) -> None:
-        self.states.values[:] = self.contacts.states
-        self._send_states(self.states.buffer)
 
     @property
     def residual_norms(self) -> Optional[np.ndarray]:
@@ -132,10 +130,8 @@ class OutputEncoder:
         self.has_residual = k.has_velocity
         if k.has_velocity:
             self._send_velocities(k)
-        contacts = self.contacts
-        if contacts.measures_forces:
-            self._write_states()
-            self.forces.values[:] = contacts.normal_forces
+        if self.contacts.measures_forces:
+            self._send_states(self.states.buffer)
             self._send_forces(self.forces.buffer)
 
     def send_leg_odometry(self, stamp: tuple, base_frame: str) -> None:

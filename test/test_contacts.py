@@ -1,0 +1,92 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""The stance-contact solvers: the compiled helper against Eigen, and against closed forms."""
+from kinematics_reference import random_state
+import numpy as np
+import pinocchio as pin
+import pytest
+from wbk_ros.core import contacts, WholeBodyKinematics
+from wbk_ros.core.contacts import (
+    default_thresholds,
+    forces_from_efforts,
+    leg_odometry,
+    stack_rows,
+    UNMEASURED_VARIANCE,
+)
+
+needs_helper = pytest.mark.skipif(contacts._normal_equations is None,
+                                  reason='_normal_equations.c is not built in this tree')
+
+
+@pytest.fixture
+def without_helper(monkeypatch):
+    monkeypatch.setattr(contacts, '_normal_equations', None)
+
+
+def talos_stack(talos, rows, seed=0):
+    q, v = random_state(talos, np.random.default_rng(seed))
+    k = WholeBodyKinematics(talos, contact_frames=['left_sole_link', 'right_sole_link']).update(
+        q, v)
+    return stack_rows(k.aligned_contact_jacobians(), rows), q, v
+
+
+def solved_both_ways(monkeypatch, solve):
+    """Return solve() with the compiled helper, then with Eigen's fallback."""
+    with_helper = solve()
+    monkeypatch.setattr(contacts, '_normal_equations', None)
+    return with_helper, solve()
+
+
+@needs_helper
+@pytest.mark.parametrize('rows', [3, 6])
+def test_forces_by_the_helper_equal_eigens_least_squares(talos, rows, monkeypatch):
+    stacked, _, _ = talos_stack(talos, rows)
+    rng = np.random.default_rng(1)
+    effects, efforts = rng.standard_normal(talos.nv), rng.standard_normal(talos.nv)
+    helper, eigen = solved_both_ways(
+        monkeypatch, lambda: forces_from_efforts(stacked, rows, effects, efforts))
+    assert helper.shape == (2, rows) and np.allclose(helper, eigen, rtol=1e-9, atol=1e-9)
+    lstsq = np.linalg.lstsq(stacked[:, 6:].T, (effects - efforts)[6:], rcond=None)[0]
+    assert np.allclose(helper.reshape(-1), lstsq, rtol=1e-9, atol=1e-9)
+
+
+@needs_helper
+@pytest.mark.parametrize('rows, angular', [(6, None), (3, np.array([0.1, -0.2, 0.3]))])
+def test_leg_odometry_by_the_helper_equals_eigens(talos, rows, angular, monkeypatch):
+    stacked, _, v = talos_stack(talos, rows, seed=2)
+    helper, eigen = solved_both_ways(monkeypatch, lambda: leg_odometry(stacked, rows, v, angular))
+    assert helper.angular_from_contacts == eigen.angular_from_contacts == (angular is None)
+    assert np.allclose(helper.twist, eigen.twist, rtol=1e-9, atol=1e-12)
+    assert np.allclose(helper.covariance, eigen.covariance, rtol=1e-9, atol=1e-15)
+    if angular is not None:
+        assert np.all(np.diag(helper.covariance)[3:] == UNMEASURED_VARIANCE)
+        assert np.array_equal(helper.twist[3:], angular)
+
+
+def test_the_fit_is_the_least_squares_of_the_stance_rows(talos, without_helper):
+    stacked, _, v = talos_stack(talos, 6, seed=4)
+    leg = leg_odometry(stacked, 6, v)
+    expected = np.linalg.lstsq(stacked[:, :6], -stacked[:, 6:] @ v[6:], rcond=None)[0]
+    assert np.allclose(leg.twist, expected, rtol=1e-9, atol=1e-12)
+    residual = stacked[:, :6] @ expected + stacked[:, 6:] @ v[6:]
+    variance = residual @ residual / (len(stacked) - 6)
+    inverse = np.linalg.inv(stacked[:, :6].T @ stacked[:, :6])
+    assert np.allclose(leg.covariance, variance * inverse, rtol=1e-9)
+
+
+@needs_helper
+def test_the_helper_refuses_wrong_shapes_and_non_float_arrays():
+    helper = contacts._normal_equations
+    with pytest.raises(ValueError):
+        helper.forces(np.zeros((6, 10)), np.zeros(12), np.zeros(12), 3, np.zeros(6), np.zeros(2))
+    with pytest.raises(TypeError):
+        helper.base_twist(np.zeros((6, 10), dtype=np.float32), np.zeros(10), None, 1e-6, 1e6,
+                          np.zeros(6), np.zeros(36))
+    assert helper.base_twist(np.zeros((6, 10)), np.zeros(10), None, 1e-6, 1e6, np.zeros(6),
+                             np.zeros(36)) is False
+
+
+def test_default_thresholds_are_shares_of_the_weight(talos):
+    mass = pin.computeTotalMass(talos.pin_model)
+    on, off = default_thresholds(mass, 2)
+    assert (on, off) == pytest.approx((mass * 9.81 / 4, mass * 9.81 / 8))
