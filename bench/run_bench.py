@@ -89,7 +89,8 @@ def inputs(model, seed=1):
     return q, v, names, np.array(positions), np.array(velocities)
 
 
-def floor_us(model, q, v, contacts) -> float:
+def floor(model, q, v, contacts):
+    """Return the floor: raw Pinocchio for the same FK and contact Jacobians (times v)."""
     pin_model, data = model.pin_model, model.pin_model.createData()
     ids = [model.frame_id(c) for c in contacts]
     frame = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
@@ -100,7 +101,7 @@ def floor_us(model, q, v, contacts) -> float:
         pin.computeJointJacobians(pin_model, data)
         for i in ids:
             pin.getFrameJacobian(pin_model, data, i, frame) @ v
-    return median_us(run)
+    return run
 
 
 def contacts_floor(model, q, v, contacts):
@@ -152,8 +153,46 @@ def standing_inputs(model, contacts, seed=1):
     return q, v, names, np.array(positions), np.array(velocities)
 
 
-def core_us(model, q, v, names, positions, velocities, contacts) -> float:
-    """Core update from a JointState as rclpy delivers it; the base comes from odometry once."""
+CONTROLLER_OUTPUTS = {'task_frames': ['gripper_left_base_link', 'gripper_right_base_link'],
+                      'publish_drift': True, 'publish_momentum': True, 'markers_rate': 30.0}
+"""The controller row's settings: two task frames, drift, angular momentum, markers at 30 Hz."""
+
+
+def controller_floor(model, q, v, contacts, tasks):
+    """Return the controller floor: FK, the Jacobians and their drift, the centroidal momentum."""
+    pin_model, data = model.pin_model, model.pin_model.createData()
+    zero = np.zeros(model.nv)
+    ids = [model.frame_id(c) for c in (*contacts, *tasks)]
+    frame = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+    def run():
+        pin.forwardKinematics(pin_model, data, q, v, zero)
+        pin.updateFramePlacements(pin_model, data)
+        pin.computeJointJacobians(pin_model, data)
+        for i in ids:
+            pin.getFrameJacobian(pin_model, data, i, frame) @ v
+            pin.getFrameClassicalAcceleration(pin_model, data, i, frame)
+        pin.computeCentroidalMomentum(pin_model, data, q, v)
+    return run
+
+
+def controller_row() -> dict:
+    """
+    Time the node on Talos with two task frames, drift, momentum and markers, against its floor.
+
+    The floor is timed interleaved with the node.
+    """
+    path, _, contacts = ROBOTS['talos']
+    model = RobotModel.from_file(robot_urdf(path))
+    q, v, names, positions, velocities = inputs(model)
+    node, _, floor = node_us(robot_urdf(path), q, v, names, positions, velocities, contacts[:2],
+                             2_000, CONTROLLER_OUTPUTS, (), controller_floor(
+                                 model, q, v, contacts[:2], CONTROLLER_OUTPUTS['task_frames']))
+    return {'floor_us': floor, 'node_us': node, 'node/floor': node / floor}
+
+
+def core_update(model, q, v, names, positions, velocities, contacts):
+    """Return the core update from a JointState as rclpy delivers it (base from odometry once)."""
     state = RobotState(model)
     kinematics = WholeBodyKinematics(model, contact_frames=contacts)
     state.set_base(q[:3].tolist(), q[3:7].tolist(), v[:3].tolist(), v[3:6].tolist())
@@ -164,7 +203,7 @@ def core_us(model, q, v, names, positions, velocities, contacts) -> float:
         k = kinematics.update(state.q, state.v)
         k.link_poses()
         k.contact_residual()
-    return median_us(run)
+    return run
 
 
 def seed_us(model, q, v, contacts, tree) -> tuple:
@@ -276,7 +315,7 @@ def scaling(rng) -> dict:
         model = RobotModel.from_xml(random_tree(links, rng))
         q, v, names, positions, velocities = inputs(model)
         leaves = [model.link_names[-1], model.link_names[-2]]
-        per_update = core_us(model, q, v, names, positions, velocities, leaves)
+        per_update = median_us(core_update(model, q, v, names, positions, velocities, leaves))
         result[links] = per_update / links
     return result
 
@@ -371,29 +410,32 @@ def main() -> int:
         for count in (2, 4):
             contacts = all_contacts[:count]
             q, v, names, positions, velocities = inputs(model)
-            floor = floor_us(model, q, v, contacts)
-            core = core_us(model, q, v, names, positions, velocities, contacts)
+            run_floor = floor(model, q, v, contacts)
+            core_floor, core = interleaved_us([run_floor, core_update(
+                model, q, v, names, positions, velocities, contacts)])
             seed = seed_us(model, q, v, contacts, tree)
-            node, growth = node_us(robot_urdf(path), q, v, names, positions, velocities,
-                                   contacts, updates=100_000 if robot == 'talos' and count == 2
-                                   else 2_000)
-            entry = {'floor_us': floor, 'core_us': core, 'node_us': node, 'seed_us': seed,
-                     'core/floor': core / floor, 'node/floor': node / floor,
-                     'seed/core': seed / core}
+            node, growth, node_floor = node_us(
+                robot_urdf(path), q, v, names, positions, velocities, contacts,
+                updates=100_000 if robot == 'talos' and count == 2 else 2_000, floor=run_floor)
+            entry = {'floor_us': min(core_floor, node_floor), 'core_us': core, 'node_us': node,
+                     'seed_us': seed, 'core/floor': core / core_floor,
+                     'node/floor': node / node_floor, 'seed/core': seed / core}
             if robot == 'talos' and count == 2:
                 entry['rss_growth_mb_100k'] = growth
             report[f'{robot} {count} contacts'] = entry
-            rows.append((f'{robot} {count}c', floor, core, node, seed))
+            rows.append((f'{robot} {count}c', entry))
     report['talos 2 contacts, effort + leg odometry'] = contacts_row()
+    report['talos 2 contacts, 2 task frames, drift, momentum, markers'] = controller_row()
     report['end_to_end'] = end_to_end_stage()
     report['offline'] = offline.run(OFFLINE_SECONDS)
     report['scaling_us_per_link'] = scaling(rng)
     report['scaling_peak_rss_gb'] = peak_rss_gb()
     print(f'{"case":<12}{"floor us":>10}{"core us":>10}{"core/fl":>9}{"node us":>10}'
           f'{"node/fl":>9}{"seed us":>10}{"seed/core":>11}')
-    for name, floor, core, node, seed in rows:
-        print(f'{name:<12}{floor:>10.1f}{core:>10.1f}{core / floor:>9.2f}{node:>10.1f}'
-              f'{node / floor:>9.2f}{seed:>10.0f}{seed / core:>11.0f}')
+    for name, e in rows:
+        print(f'{name:<12}{e["floor_us"]:>10.1f}{e["core_us"]:>10.1f}{e["core/floor"]:>9.2f}'
+              f'{e["node_us"]:>10.1f}{e["node/floor"]:>9.2f}{e["seed_us"]:>10.0f}'
+              f'{e["seed/core"]:>11.0f}')
     per_link = report['scaling_us_per_link']
     ratio = f'{per_link[600] / per_link[100]:.2f}' if 600 in per_link else 'not measured'
     print('scaling, core us per link: ' + '  '.join(f'{k}: {v:.2f}' for k, v in per_link.items())
@@ -402,6 +444,10 @@ def main() -> int:
     row = report['talos 2 contacts, effort + leg odometry']
     print(f'talos 2c, contact_detection effort + leg odometry: floor (FK, Jacobians, RNEA) '
           f'{row["floor_us"]:.1f} us, node {row["node_us"]:.1f} us, '
+          f'node/floor {row["node/floor"]:.2f}')
+    row = report['talos 2 contacts, 2 task frames, drift, momentum, markers']
+    print(f'talos 2c, 2 task frames + drift + momentum + markers 30 Hz: floor (FK, Jacobians '
+          f'and their drift, momentum) {row["floor_us"]:.1f} us, node {row["node_us"]:.1f} us, '
           f'node/floor {row["node/floor"]:.2f}')
     print_end_to_end(report['end_to_end'])
     offline.print_result(report['offline'])

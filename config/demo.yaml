@@ -7,3 +7,4 @@ wbk:
     slip_threshold: 0.05
     contact_detection: wrench
     publish_leg_odometry: true
+    task_frames: [l_hand, r_hand]

@@ -27,7 +27,8 @@ LICENSE = re.compile(
 C_LICENSE = re.compile(
     r'^/\*\n \* Copyright \d{4} wbk_ros developers\n \* SPDX-License-Identifier: Apache-2.0\n')
 ROS_PACKAGES = ['rclpy', 'std_msgs', 'geometry_msgs', 'sensor_msgs', 'nav_msgs', 'diagnostic_msgs',
-                'ament_index_python', 'rcl_interfaces', 'builtin_interfaces']
+                'visualization_msgs', 'eigenpy', 'ament_index_python', 'rcl_interfaces',
+                'builtin_interfaces']
 BAG_KEYS = {'python3-rosbags-pip': 'rosbags', 'python3-mcap-pip': 'mcap',
             'python3-zstandard': 'zstandard', 'python3-lz4': 'lz4',
             'python3-matplotlib': 'matplotlib', 'python3-tqdm': 'tqdm'}

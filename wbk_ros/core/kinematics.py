@@ -28,11 +28,13 @@ class WholeBodyKinematics:
 
     def __init__(self, model: RobotModel, links: Optional[Sequence[str]] = None,
                  contact_frames: Sequence[str] = (), contact_model: 'str | ContactModel' = 'point',
-                 reference_frame: 'str | pin.ReferenceFrame' = 'LOCAL_WORLD_ALIGNED'):
+                 reference_frame: 'str | pin.ReferenceFrame' = 'LOCAL_WORLD_ALIGNED',
+                 task_frames: Sequence[str] = ()):
         self.model = model
         self.data = model.pin_model.createData()
         self.link_names = tuple(links) if links else model.link_names
         self.contact_frames = tuple(contact_frames)
+        self.task_frames = tuple(task_frames)
         self.contact_model = parse_contact_model(contact_model)
         self.reference_frame = parse_reference_frame(reference_frame)
         link_ids = [model.frame_id(name, 'link') for name in self.link_names]
@@ -40,7 +42,9 @@ class WholeBodyKinematics:
                              for name in self.contact_frames]
         self._coupling = model.coupling
         """Set where mimic joints are driven here: Pinocchio runs the full q, v."""
+        self._task_ids = [model.frame_id(name, 'task frame') for name in self.task_frames]
         self._pose_reader = FramePoseReader(self.data, link_ids)
+        self._task_pose_reader = FramePoseReader(self.data, self._task_ids)
         self._jacobians: list = [None] * len(self._contact_ids)
         """The 6 x nv Jacobian of each contact frame at the last update."""
         rows, contacts = self.contact_model.rows, len(self._contact_ids)
@@ -58,15 +62,25 @@ class WholeBodyKinematics:
         self._residual_is_view = rows == 6
         self._residual = (self._velocities_flat if self._residual_is_view
                           else np.zeros(rows * contacts))
+        self._task_jacobians: list = []
+        self._task_velocities = np.zeros((len(self._task_ids), 6))
+        self._contact_drift = np.zeros(rows * contacts)
+        self._task_drift = np.zeros((len(self._task_ids), 6))
+        self._momentum = np.zeros(6)
         self._views = {name: _read_only(array) for name, array in (
             ('poses', self._pose_reader.poses), ('velocities', self._velocities),
-            ('residual', self._residual), ('com', self._com[0]), ('com_velocity', self._com[1]))}
+            ('residual', self._residual), ('com', self._com[0]), ('com_velocity', self._com[1]),
+            ('task_poses', self._task_pose_reader.poses),
+            ('task_velocities', self._task_velocities),
+            ('contact_drift', self._contact_drift), ('task_drift', self._task_drift),
+            ('momentum', self._momentum))}
         """Read-only views handed out by Kinematics, made once."""
         self._q: Optional[np.ndarray] = None
         """The configuration of the last update, as given (not copied): Pinocchio's full one
         where mimics are driven here."""
         self._generation = 0
         self._poses_generation = self._com_generation = self._aligned_generation = -1
+        self._tasks_generation = self._drift_generation = self._momentum_generation = -1
         self._aligned: list = []
         """The contact Jacobians in LOCAL_WORLD_ALIGNED, when the reference frame is another."""
 
@@ -111,6 +125,59 @@ class WholeBodyKinematics:
                 for frame_id in self._contact_ids]
             self._aligned_generation = generation
         return self._aligned
+
+    def _full_velocity(self) -> np.ndarray:
+        """Return the last velocity in Pinocchio's layout (followers too where driven here)."""
+        return self._v if self._coupling is None else self._coupling.expand_v(self._v)
+
+    def _tasks(self, generation: int, with_velocity: bool) -> None:
+        """Task frame Jacobians in reference_frame (and twists, with velocity), once per update."""
+        if self._tasks_generation == generation:
+            return
+        model, data, frame = self.model.pin_model, self.data, self.reference_frame
+        self._task_jacobians = [self._independent(pin.getFrameJacobian(model, data, i, frame))
+                                for i in self._task_ids]
+        if with_velocity:
+            for jacobian, twist in zip(self._task_jacobians, self._task_velocities):
+                jacobian.dot(self._v, twist)
+        self._tasks_generation = generation
+
+    def _drift(self, generation: int) -> None:
+        """
+        Compute Jdot v of the contacts (residual rows) and task frames, once per update.
+
+        Jdot v is the time derivative of J v along the motion at constant v, in reference_frame.
+
+        That is each frame's acceleration at zero joint acceleration, from one second-order
+        forward pass: the spatial acceleration in LOCAL and WORLD, the classical one (of the
+        frame's origin, world axes) in LOCAL_WORLD_ALIGNED. Pinocchio's Jacobian time variation
+        is not used: with native mimic joints it is wrong for frames past them (Talos' right
+        gripper, by 4 m/s^2 against finite differences).
+        """
+        if self._drift_generation == generation:
+            return
+        model, data, frame = self.model.pin_model, self.data, self.reference_frame
+        pin.forwardKinematics(model, data, self._q, self._full_velocity(),
+                              np.zeros(model.nv))
+        acceleration = (pin.getFrameClassicalAcceleration
+                        if frame == pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+                        else pin.getFrameAcceleration)
+        rows = self.contact_model.rows
+        for k, frame_id in enumerate(self._contact_ids):
+            drift = acceleration(model, data, frame_id, frame).vector
+            self._contact_drift[k * rows:(k + 1) * rows] = drift[:rows]
+        for k, frame_id in enumerate(self._task_ids):
+            self._task_drift[k] = acceleration(model, data, frame_id, frame).vector
+        self._drift_generation = generation
+
+    def _centroidal_momentum(self, generation: int) -> np.ndarray:
+        """h_G = [linear; angular] momentum at the CoM, world-aligned, once per update."""
+        if self._momentum_generation != generation:
+            momentum = pin.computeCentroidalMomentum(self.model.pin_model, self.data, self._q,
+                                                     self._full_velocity())
+            self._momentum[:3], self._momentum[3:] = momentum.linear, momentum.angular
+            self._momentum_generation = generation
+        return self._views['momentum']
 
     def _nonlinear_effects(self, with_velocity: bool) -> np.ndarray:
         """h(q, v) [N m, N]: gravity and velocity terms, in the independent joints."""
@@ -220,6 +287,72 @@ class Kinematics:
         owner = self._check()
         self._require_velocity('contact velocity')
         return owner._views['velocities']
+
+    def task_poses(self) -> np.ndarray:
+        """(k, 7) world poses [x y z qx qy qz qw] of the task frames, in task_frames order."""
+        owner = self._check()
+        owner._task_pose_reader.read()
+        return owner._views['task_poses']
+
+    def task_jacobian(self) -> np.ndarray:
+        """Stacked task Jacobian: 6 rows per task frame, in reference_frame (6k x nv)."""
+        owner = self._check()
+        owner._tasks(self._generation, self.has_velocity)
+        if not owner._task_jacobians:
+            return np.zeros((0, owner.model.nv))
+        return np.vstack(owner._task_jacobians)
+
+    def task_velocities(self) -> np.ndarray:
+        """(k, 6) twists [linear; angular] of the task frames in reference_frame."""
+        owner = self._check()
+        self._require_velocity('task velocity')
+        owner._tasks(self._generation, True)
+        return owner._views['task_velocities']
+
+    def contact_drift(self) -> np.ndarray:
+        """Jdot_c v, stacked as contact_residual: d/dt (J_c v) at constant v."""
+        owner = self._check()
+        self._require_velocity('contact drift')
+        owner._drift(self._generation)
+        return owner._views['contact_drift']
+
+    def task_drift(self) -> np.ndarray:
+        """(k, 6) Jdot v of the task frames: d/dt of task_velocities() at constant v."""
+        owner = self._check()
+        self._require_velocity('task drift')
+        owner._drift(self._generation)
+        return owner._views['task_drift']
+
+    def centroidal_momentum(self) -> np.ndarray:
+        """Centroidal momentum [linear kg m/s; angular kg m^2/s] at the CoM, world-aligned."""
+        owner = self._check()
+        self._require_velocity('centroidal momentum')
+        return owner._centroidal_momentum(self._generation)
+
+    def centroidal_momentum_matrix(self) -> np.ndarray:
+        """A_G (6 x nv), rows linear then angular, world-aligned at the CoM: A_G v = h_G."""
+        owner = self._check()
+        matrix = pin.computeCentroidalMap(owner.model.pin_model, owner.data, owner._q)
+        return owner._independent(matrix)
+
+    def contact_positions(self) -> np.ndarray:
+        """(n, 3) world positions of the contact frames' origins (a copy)."""
+        owner = self._check()
+        return np.array([owner.data.oMf[i].translation for i in owner._contact_ids]).reshape(
+            -1, 3)
+
+    def contact_world_velocities(self) -> np.ndarray:
+        """(n, 3) world linear velocities of the contact frames' origins."""
+        owner = self._check()
+        self._require_velocity('contact velocity')
+        jacobians = owner._aligned_jacobians(self._generation)
+        return np.array([jacobian[:3].dot(owner._v) for jacobian in jacobians]).reshape(-1, 3)
+
+    def task_placements(self) -> list:
+        """(rotation, translation) of each task frame in the world (copies)."""
+        owner = self._check()
+        return [(owner.data.oMf[i].rotation.copy(), owner.data.oMf[i].translation.copy())
+                for i in owner._task_ids]
 
     def com(self) -> np.ndarray:
         """Center of mass position [m] in the world frame."""

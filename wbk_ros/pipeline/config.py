@@ -72,11 +72,18 @@ SPECS = (
                   'normal force [N] below which a contact leaves contact; 0 = m g / (4 n)'),
     ParameterSpec('publish_leg_odometry', Kind.BOOL, False,
                   'publish the base twist that brings the stance contacts to rest'),
+    ParameterSpec('task_frames', Kind.STRING_LIST, (),
+                  'frames whose pose, twist (and Jacobian) are published for controllers'),
+    ParameterSpec('publish_drift', Kind.BOOL, False,
+                  'also publish Jdot v of the contacts and task frames'),
+    ParameterSpec('publish_momentum', Kind.BOOL, False,
+                  'also publish the centroidal angular momentum (and its matrix)'),
+    ParameterSpec('markers_rate', Kind.DOUBLE, 30.0, 'RViz markers rate [Hz]; 0 = off'),
 )
 SPEC = {spec.name: spec for spec in SPECS}
 NON_NEGATIVE = ('publish_rate', 'odom_timeout', 'slip_threshold', 'contact_force_on',
-                'contact_force_off')
-FRAME_PARAMETERS = ('base_frame', 'links', 'contact_frames')
+                'contact_force_off', 'markers_rate')
+FRAME_PARAMETERS = ('base_frame', 'links', 'contact_frames', 'task_frames')
 """Parameters that name frames of the model, checked against it."""
 
 
@@ -102,6 +109,10 @@ class Config:
     contact_force_on: float
     contact_force_off: float
     publish_leg_odometry: bool
+    task_frames: tuple
+    publish_drift: bool
+    publish_momentum: bool
+    markers_rate: float
 
 
 def coerce(name: str, value: Any) -> Any:
@@ -143,7 +154,8 @@ def config_from_values(values: Mapping[str, Any]) -> Config:
             parse(merged[name])
         except ConfigError as error:
             raise ConfigError(f'parameter "{name}": {error}') from None
-    _check_tokens(merged['contact_frames'])
+    _check_tokens('contact_frames', merged['contact_frames'])
+    _check_tokens('task_frames', merged['task_frames'])
     on, off = merged['contact_force_on'], merged['contact_force_off']
     if on and off and off >= on:
         raise ConfigError(f'parameter "contact_force_off" ({off:g} N) must be below '
@@ -161,13 +173,13 @@ def config_values(config: Config) -> dict:
     return values
 
 
-def _check_tokens(frames: tuple) -> None:
-    """Refuse two contact frames whose topic tokens collide: they would share one topic."""
+def _check_tokens(parameter: str, frames: tuple) -> None:
+    """Refuse two frames whose topic tokens collide: they would share one topic."""
     seen = {}
     for frame in frames:
         token = topic_token(frame)
         if token in seen:
-            raise ConfigError(f'parameter "contact_frames": "{seen[token]}" and "{frame}" '
+            raise ConfigError(f'parameter "{parameter}": "{seen[token]}" and "{frame}" '
                               f'both become topic token "{token}"')
         seen[token] = frame
 

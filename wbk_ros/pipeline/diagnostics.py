@@ -13,8 +13,9 @@ from typing import Optional
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
-from wbk_ros.core import ContactDetection
+from wbk_ros.core import ContactDetection, StaleKinematicsError
 from wbk_ros.core.contacts import IN_CONTACT, STATE_NAMES
+from wbk_ros.pipeline.markers import support_of
 from wbk_ros.pipeline.processor import InputProcessor
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
@@ -147,6 +148,7 @@ def _contacts(processor: InputProcessor) -> Status:
         values[f'{frame} state'] = STATE_NAMES[int(state)]
         if contacts.measures_forces:
             values[f'{frame} normal force [N]'] = f'{force:.1f}'
+    _add_margin(values, processor.last_kinematics, contacts.states.tolist())
     norms = encoder.residual_norms
     if norms is None:
         lacking = processor.state.joints_without_velocity
@@ -164,6 +166,18 @@ def _contacts(processor: InputProcessor) -> Status:
     standing = sum(1 for state in contacts.states if state == IN_CONTACT)
     return Status(OK, f'{standing} of {len(config.contact_frames)} in contact, none slips',
                   values)
+
+
+def _add_margin(values: dict, k, states: list) -> None:
+    """Add the CoM's signed distance to the support polygon's edge at the last update."""
+    if k is None:
+        return
+    try:
+        margin = support_of(k.contact_positions(), states).margin(k.com()[:2])
+    except StaleKinematicsError:
+        return
+    values['CoM to support polygon edge [m]'] = (
+        'no contact in contact' if margin is None else f'{margin:.3f}')
 
 
 def _compute(processor: InputProcessor) -> Status:

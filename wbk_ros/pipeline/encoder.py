@@ -17,7 +17,10 @@ from std_msgs.msg import UInt8MultiArray
 
 from wbk_ros.core import Kinematics, WholeBodyKinematics
 from wbk_ros.pipeline import outputs
+from wbk_ros.pipeline.config import Config
 from wbk_ros.pipeline.contacts import ContactTracker
+from wbk_ros.pipeline.controller_outputs import ControllerOutputs
+from wbk_ros.pipeline.markers import MarkerOutput
 from wbk_ros.pipeline.outputs import Sink
 from wbk_ros.wire import conversions
 from wbk_ros.wire.cdr import STAMP, STAMP_BYTES
@@ -32,10 +35,10 @@ class OutputEncoder:
     Jacobian choice; the world frame may change under it (the stamped outputs are laid out again).
     """
 
-    def __init__(self, kinematics: WholeBodyKinematics, sink: Sink, with_jacobian: bool,
+    def __init__(self, kinematics: WholeBodyKinematics, sink: Sink, config: Config,
                  contacts: ContactTracker):
         self.kinematics = kinematics
-        self.with_jacobian = with_jacobian
+        self.with_jacobian = with_jacobian = config.publish_jacobians
         self.contacts = contacts
         self._sink = sink
         links, contacts = len(kinematics.link_names), len(kinematics.contact_frames)
@@ -69,6 +72,15 @@ class OutputEncoder:
         self._send_states = send[outputs.CONTACT_STATES]
         self.optional_outputs = self._contact_outputs(sink, contacts)
         """Outputs only some settings have; retired when a successor has them no more."""
+        self.controller = self.markers = None
+        """Task, drift and momentum outputs, and the markers: None unless asked for."""
+        if kinematics.task_frames or config.publish_drift or config.publish_momentum:
+            self.controller = ControllerOutputs(kinematics, sink, with_jacobian,
+                                                config.publish_drift, config.publish_momentum)
+            self.optional_outputs += self.controller.opened
+        if config.markers_rate > 0:
+            self.markers = MarkerOutput(sink, config.markers_rate, self.contacts)
+            self.optional_outputs.append(outputs.MARKERS)
         self._residual_values = self.residual.values.reshape(-1)
         self._world_frame: Optional[str] = None
         """The frame the stamped outputs are laid out for; set by the first update."""
@@ -112,8 +124,14 @@ class OutputEncoder:
         """Return the CoM velocity of the last update with velocities, as sent."""
         return self._framed_com_velocity.values
 
-    def send_update(self, k: Kinematics, stamp: tuple, world_frame: str) -> None:
-        """Write the outputs of `k`, stamped (sec, nanosec) in `world_frame`, and send them."""
+    def send_update(self, k: Kinematics, stamp: tuple, world_frame: str,
+                    receipt_ns: int = 0) -> None:
+        """
+        Write the outputs of `k`, stamped (sec, nanosec) in `world_frame`, and send them.
+
+        `receipt_ns` (steady clock, or log time) is when the joint state came: the markers'
+        rate counts in it.
+        """
         if world_frame != self._world_frame:
             self._frame_outputs(world_frame)
         stamp_bytes = STAMP.pack(*stamp)
@@ -133,6 +151,10 @@ class OutputEncoder:
         if self.contacts.measures_forces:
             self._send_states(self.states.buffer)
             self._send_forces(self.forces.buffer)
+        if self.controller is not None:
+            self.controller.send(k, stamp_bytes, world_frame)
+        if self.markers is not None and self.markers.due(receipt_ns):
+            self.markers.send(k, stamp, world_frame, receipt_ns)
 
     def send_leg_odometry(self, stamp: tuple, base_frame: str) -> None:
         """Send the tracker's leg odometry, if it has one, stamped (sec, nanosec)."""

@@ -15,11 +15,13 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import (
     PointStamped,
     PoseArray,
+    PoseStamped,
     TwistStamped,
     TwistWithCovarianceStamped,
     Vector3Stamped,
 )
 from std_msgs.msg import Float64MultiArray, String, UInt8MultiArray
+from visualization_msgs.msg import MarkerArray
 
 from wbk_ros.pipeline.topic_names import topic_token
 
@@ -47,6 +49,12 @@ CONTACT_STATES = Output('~/contact_states', UInt8MultiArray, latched=True)
 """Latched: under `fixed` detection it is sent once, when the contact frames are set."""
 CONTACT_NORMAL_FORCES = Output('~/contact_normal_forces', Float64MultiArray)
 LEG_ODOMETRY = Output('~/leg_odometry', TwistWithCovarianceStamped)
+TASK_JACOBIAN = Output('~/task_jacobian', Float64MultiArray)
+CONTACT_DRIFT = Output('~/contact_drift', Float64MultiArray)
+TASK_DRIFT = Output('~/task_drift', Float64MultiArray)
+ANGULAR_MOMENTUM = Output('~/angular_momentum', Vector3Stamped)
+CENTROIDAL_MOMENTUM_MATRIX = Output('~/centroidal_momentum_matrix', Float64MultiArray)
+MARKERS = Output('~/markers', MarkerArray)
 DIAGNOSTICS = Output('/diagnostics', DiagnosticArray)
 FIXED_OUTPUTS = (LINK_POSES, LINK_NAMES, CONTACT_RESIDUAL, CONTACT_JACOBIAN, COM, COM_VELOCITY,
                  CONTACT_STATES)
@@ -56,6 +64,16 @@ FIXED_OUTPUTS = (LINK_POSES, LINK_NAMES, CONTACT_RESIDUAL, CONTACT_JACOBIAN, COM
 def contact_twist(frame: str) -> Output:
     """Return the twist output of one contact frame: `~/contacts/<token>/twist`."""
     return Output(f'~/contacts/{topic_token(frame)}/twist', TwistStamped)
+
+
+def task_pose(frame: str) -> Output:
+    """Return the pose output of one task frame: `~/tasks/<token>/pose`."""
+    return Output(f'~/tasks/{topic_token(frame)}/pose', PoseStamped)
+
+
+def task_twist(frame: str) -> Output:
+    """Return the twist output of one task frame: `~/tasks/<token>/twist`."""
+    return Output(f'~/tasks/{topic_token(frame)}/twist', TwistStamped)
 
 
 class Sink(Protocol):

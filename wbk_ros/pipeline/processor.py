@@ -34,7 +34,8 @@ LOG_THROTTLE = 1.0
 KINEMATICS_PARAMETERS = frozenset((
     'links', 'contact_frames', 'contact_model', 'reference_frame', 'publish_jacobians',
     'contact_detection', 'contact_force_on', 'contact_force_off', 'publish_leg_odometry',
-    'slip_threshold', 'odom_timeout'))
+    'slip_threshold', 'odom_timeout', 'task_frames', 'publish_drift', 'publish_momentum',
+    'markers_rate'))
 """Parameters whose change rebuilds the kinematics, contacts and outputs (the state stays)."""
 MAX_STREAMS = 32
 """Joint-state streams (distinct name lists) whose stamps are remembered."""
@@ -96,6 +97,10 @@ class InputProcessor:
         self.odom_frame: Optional[str] = None
         self.odom_stamp_ns: Optional[int] = None
         self.last_joint_stamp_ns: Optional[int] = None
+        self.receipt_ns = 0
+        """Steady-clock (or log) time of the last joint state: what caps the markers' rate."""
+        self.last_kinematics = None
+        """The Kinematics of the last update, valid until the next (the report reads it)."""
         self.pending: Optional[tuple] = None
         """Stamp (sec, nanosec) of the joint state the next rate tick publishes."""
         self._streams: dict = {}
@@ -155,10 +160,11 @@ class InputProcessor:
 
     def _build_outputs(self) -> None:
         config, old = self.config, self.encoder
-        kinematics = WholeBodyKinematics(self.model, config.links or None, config.contact_frames,
-                                         config.contact_model, config.reference_frame)
+        kinematics = WholeBodyKinematics(
+            self.model, config.links or None, config.contact_frames, config.contact_model,
+            config.reference_frame, config.task_frames)
         contacts = ContactTracker(self.model, config, config.publish_leg_odometry)
-        self.encoder = OutputEncoder(kinematics, self.sink, config.publish_jacobians, contacts)
+        self.encoder = OutputEncoder(kinematics, self.sink, config, contacts)
         self.joint_reader.with_efforts = contacts.detection is ContactDetection.EFFORT
         if old is not None:
             old.retire(keep=self.encoder.own_outputs)
@@ -220,6 +226,7 @@ class InputProcessor:
         if receipt_ns is None:
             receipt_ns = time.monotonic_ns()
         self.health.joint_states.tick(receipt_ns)
+        self.receipt_ns = receipt_ns
         state = self.state
         if state is None:
             return
@@ -332,7 +339,8 @@ class InputProcessor:
         state, encoder = self.state, self.encoder
         k = encoder.kinematics.update(state.q, state.v if state.has_velocity else None)
         encoder.contacts.update(k, state, stamp[0] * 1_000_000_000 + stamp[1])
-        encoder.send_update(k, stamp, self.world_frame)
+        encoder.send_update(k, stamp, self.world_frame, self.receipt_ns)
+        self.last_kinematics = k
         if encoder.contacts.with_leg_odometry:
             encoder.send_leg_odometry(stamp, state.base_frame)
         self.compute.add(time.perf_counter() - started)
@@ -363,7 +371,8 @@ def check_frames(model: RobotModel, config: Config) -> None:
         model.root_from_frame(config.base_frame or model.root_link, 'base frame')
     except FrameError as error:
         raise FrameError(f'parameter "base_frame": {error}') from None
-    for parameter, role in (('links', 'link'), ('contact_frames', 'contact frame')):
+    for parameter, role in (('links', 'link'), ('contact_frames', 'contact frame'),
+                            ('task_frames', 'task frame')):
         for name in getattr(config, parameter):
             try:
                 model.frame_id(name, role)

@@ -10,6 +10,7 @@ from geometry_msgs.msg import (
     PointStamped,
     Pose,
     PoseArray,
+    PoseStamped,
     TwistStamped,
     TwistWithCovarianceStamped,
     Vector3Stamped,
@@ -37,6 +38,13 @@ def fill_pose_array(msg: PoseArray, poses: np.ndarray) -> None:
         position, orientation = pose.position, pose.orientation
         position.x, position.y, position.z = row[0], row[1], row[2]
         orientation.x, orientation.y, orientation.z, orientation.w = row[3], row[4], row[5], row[6]
+
+
+def fill_pose(msg: PoseStamped, pose: np.ndarray) -> None:
+    """Write [x y z qx qy qz qw] into a PoseStamped."""
+    position, orientation = msg.pose.position, msg.pose.orientation
+    position.x, position.y, position.z, orientation.x, orientation.y, orientation.z, \
+        orientation.w = pose.tolist()
 
 
 def fill_point(msg: PointStamped, point: np.ndarray) -> None:

@@ -16,6 +16,7 @@ from typing import Callable, Optional
 from geometry_msgs.msg import (
     PointStamped,
     PoseArray,
+    PoseStamped,
     TwistStamped,
     TwistWithCovarianceStamped,
     Vector3Stamped,
@@ -77,6 +78,7 @@ def _labelled_array_fields(writer: CdrWriter, msg: Float64MultiArray) -> None:
 LEADING_FIELDS = {
     PoseArray: lambda writer, msg: (writer.header(msg), writer.uint32(len(msg.poses))),
     PointStamped: CdrWriter.header,
+    PoseStamped: CdrWriter.header,
     Vector3Stamped: CdrWriter.header,
     TwistStamped: CdrWriter.header,
     TwistWithCovarianceStamped: CdrWriter.header,
