@@ -148,6 +148,9 @@ def test_centroidal_momentum_equals_the_sum_over_bodies(robot, path, request):
     assert np.allclose(matrix @ v, momentum, rtol=1e-12, atol=1e-12)
     mass = pin.computeTotalMass(model.pin_model)
     assert np.allclose(momentum[:3], mass * k.com_velocity(), rtol=1e-12, atol=1e-12)
+    after_drift = WholeBodyKinematics(model, contact_frames=[model.link_names[-1]]).update(q, v)
+    after_drift.contact_drift()
+    assert np.allclose(after_drift.centroidal_momentum(), momentum, rtol=1e-12, atol=1e-12)
 
 
 def test_the_support_polygon_is_the_convex_hull_and_the_distance_is_signed():

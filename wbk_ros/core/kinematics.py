@@ -171,10 +171,18 @@ class WholeBodyKinematics:
         self._drift_generation = generation
 
     def _centroidal_momentum(self, generation: int) -> np.ndarray:
-        """h_G = [linear; angular] momentum at the CoM, world-aligned, once per update."""
+        """
+        Return h_G = [linear; angular] momentum at the CoM, world-aligned, once per update.
+
+        After the drift's forward pass (same q and v) only the momentum itself is summed.
+        """
         if self._momentum_generation != generation:
-            momentum = pin.computeCentroidalMomentum(self.model.pin_model, self.data, self._q,
-                                                     self._full_velocity())
+            model, data = self.model.pin_model, self.data
+            if self._drift_generation == generation:
+                momentum = pin.computeCentroidalMomentum(model, data)
+            else:
+                momentum = pin.computeCentroidalMomentum(model, data, self._q,
+                                                         self._full_velocity())
             self._momentum[:3], self._momentum[3:] = momentum.linear, momentum.angular
             self._momentum_generation = generation
         return self._views['momentum']

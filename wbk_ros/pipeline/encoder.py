@@ -79,7 +79,7 @@ class OutputEncoder:
                                                 config.publish_drift, config.publish_momentum)
             self.optional_outputs += self.controller.opened
         if config.markers_rate > 0:
-            self.markers = MarkerOutput(sink, config.markers_rate, self.contacts)
+            self.markers = MarkerOutput(sink, config.markers_rate, self.contacts, kinematics)
             self.optional_outputs.append(outputs.MARKERS)
         self._residual_values = self.residual.values.reshape(-1)
         self._world_frame: Optional[str] = None

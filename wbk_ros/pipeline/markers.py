@@ -14,17 +14,15 @@ model or the frame sets change.
 from dataclasses import dataclass
 from typing import Optional, Sequence
 
-from builtin_interfaces.msg import Time
-from geometry_msgs.msg import Point
 import numpy as np
-from rclpy.serialization import serialize_message
 from std_msgs.msg import ColorRGBA
-from visualization_msgs.msg import Marker, MarkerArray
+from visualization_msgs.msg import Marker
 
 from wbk_ros.core import Kinematics
 from wbk_ros.core.contacts import IN_CONTACT
 from wbk_ros.core.support import signed_distance, support_polygon
 from wbk_ros.pipeline import outputs
+from wbk_ros.wire.marker_template import MarkerArrayTemplate, MarkerSpec
 
 ARROW_SECONDS = 0.25
 """An arrow is as long as its contact moves in this time [s]."""
@@ -63,81 +61,29 @@ def support_of(positions: np.ndarray, states: Sequence[int]) -> Support:
     return Support(support_polygon(stance[:, :2]), float(stance[:, 2].min()))
 
 
-@dataclass(frozen=True)
-class Scene:
-    """What one update's markers show."""
-
-    com: np.ndarray
-    contact_positions: np.ndarray
-    """(n, 3) world positions of the contact frames."""
-    contact_velocities: Optional[np.ndarray]
-    """(n, 3) world linear velocities; None without velocities."""
-    states: Sequence[int]
-    slipping: Sequence[bool]
-    task_placements: Sequence[tuple]
-    """(rotation 3 x 3, translation 3) of each task frame in the world."""
-
-
-def marker_array(scene: Scene, frame_id: str, stamp: tuple, delete_all_first: bool
-                 ) -> MarkerArray:
-    """Build the MarkerArray of a scene, stamped (sec, nanosec) in `frame_id`."""
-    header_stamp = Time(sec=stamp[0], nanosec=stamp[1])
-    markers = []
-    if delete_all_first:
-        markers.append(Marker(action=Marker.DELETEALL))
-    support = support_of(scene.contact_positions, scene.states)
-
-    def marker(namespace: str, marker_id: int, kind: int, color: ColorRGBA, scale: tuple
-               ) -> Marker:
-        m = Marker(ns=namespace, id=marker_id, type=kind, action=Marker.ADD, color=color)
-        m.header.frame_id, m.header.stamp = frame_id, header_stamp
-        m.pose.orientation.w = 1.0
-        m.scale.x, m.scale.y, m.scale.z = scale
-        markers.append(m)
-        return m
-
-    com = scene.com
-    marker('com', 0, Marker.SPHERE, COM_COLOR, (0.06, 0.06, 0.06)).pose.position = _point(com)
-    projection = marker('com_projection', 0, Marker.CYLINDER, COM_COLOR, (0.05, 0.05, 0.004))
-    projection.pose.position = _point((com[0], com[1], support.ground_z))
-    polygon = marker('support_polygon', 0, Marker.LINE_STRIP, POLYGON_COLOR, (0.01, 0.0, 0.0))
-    if len(support.polygon):
-        corners = [_point((x, y, support.ground_z)) for x, y in support.polygon]
-        polygon.points = corners + corners[:1]
-    else:
-        polygon.action = Marker.DELETE
-    for i, position in enumerate(scene.contact_positions):
-        arrow = marker('contact_velocity', i, Marker.ARROW, _contact_color(
-            scene.states[i], scene.slipping[i]), (0.012, 0.025, 0.03))
-        velocity = (np.zeros(3) if scene.contact_velocities is None
-                    else scene.contact_velocities[i])
-        arrow.points = [_point(position), _point(position + ARROW_SECONDS * velocity)]
-    for i, (rotation, translation) in enumerate(scene.task_placements):
-        for axis in range(3):
-            line = marker('task_axes', 3 * i + axis, Marker.ARROW, AXIS_COLORS[axis],
-                          (0.008, 0.016, 0.02))
-            line.points = [_point(translation),
-                           _point(translation + AXIS_LENGTH * rotation[:, axis])]
-    return MarkerArray(markers=markers)
-
-
-def _contact_color(state: int, slipping: bool) -> ColorRGBA:
-    if state != IN_CONTACT:
-        return GREY
-    return RED if slipping else GREEN
-
-
-def _point(xyz) -> Point:
-    return Point(x=float(xyz[0]), y=float(xyz[1]), z=float(xyz[2]))
-
-
 class MarkerOutput:
-    """Sends the markers of an update at most `rate` times a second, in receipt time."""
+    """
+    Sends the markers of an update at most `rate` times a second, in receipt time.
 
-    def __init__(self, sink, rate: float, contacts):
+    The array is a CDR template per world frame (wire.marker_template): a send writes numbers
+    into it, and the first send of a set-up sends a copy that starts with DELETEALL.
+    """
+
+    def __init__(self, sink, rate: float, contacts, kinematics):
         self._send = sink.add(outputs.MARKERS)
         self._period_ns = int(round(1e9 / rate))
         self._contacts = contacts
+        count, tasks = len(kinematics.contact_frames), len(kinematics.task_frames)
+        self._specs = [
+            MarkerSpec('com', 0, Marker.SPHERE, (0.06, 0.06, 0.06), COM_COLOR),
+            MarkerSpec('com_projection', 0, Marker.CYLINDER, (0.05, 0.05, 0.004), COM_COLOR),
+            MarkerSpec('support_polygon', 0, Marker.LINE_STRIP, (0.01, 0.0, 0.0),
+                       POLYGON_COLOR, count + 1),
+            *(MarkerSpec('contact_velocity', i, Marker.ARROW, (0.012, 0.025, 0.03), GREY, 2)
+              for i in range(count)),
+            *(MarkerSpec('task_axes', 3 * i + axis, Marker.ARROW, (0.008, 0.016, 0.02),
+                         AXIS_COLORS[axis], 2) for i in range(tasks) for axis in range(3))]
+        self._templates: dict = {}
         self._last_ns: Optional[int] = None
         self._first = True
         """A new set-up (model or frame sets): its first array starts with DELETEALL."""
@@ -148,11 +94,55 @@ class MarkerOutput:
         return last is None or receipt_ns - last >= self._period_ns or receipt_ns < last
 
     def send(self, k: Kinematics, stamp: tuple, world_frame: str, receipt_ns: int) -> None:
-        """Build, serialize and send the markers of `k`."""
-        contacts = self._contacts
-        scene = Scene(k.com(), k.contact_positions(),
-                      k.contact_world_velocities() if k.has_velocity else None,
-                      contacts.states.tolist(), contacts.slipping, k.task_placements())
-        self._send(serialize_message(marker_array(scene, world_frame, stamp, self._first)))
+        """Write the markers of `k` into the template and send it."""
+        template = self._template(world_frame, self._first)
+        self._fill(template.slots, k)
+        template.stamp(*stamp)
+        self._send(template.buffer)
         self._first = False
         self._last_ns = receipt_ns
+
+    def _template(self, world_frame: str, delete_all_first: bool) -> MarkerArrayTemplate:
+        key = (world_frame, delete_all_first)
+        template = self._templates.get(key)
+        if template is None:
+            template = self._templates[key] = MarkerArrayTemplate(
+                world_frame, self._specs, delete_all_first)
+        return template
+
+    def _fill(self, slots: list, k: Kinematics) -> None:
+        contacts = self._contacts
+        states, slipping = contacts.states.tolist(), contacts.slipping
+        positions = k.contact_positions()
+        com, polygon = k.com(), slots[2]
+        support = support_of(positions, states)
+        slots[0].position[:] = com
+        slots[1].position[:] = (com[0], com[1], support.ground_z)
+        corners = len(support.polygon)
+        polygon.set_action(Marker.ADD if corners else Marker.DELETE)
+        if corners:
+            polygon.points[:corners, :2] = support.polygon
+            polygon.points[corners:, :2] = support.polygon[0]
+            polygon.points[:, 2] = support.ground_z
+        velocities = k.contact_world_velocities() if k.has_velocity else None
+        for i, arrow in enumerate(slots[3:3 + len(positions)]):
+            arrow.points[0] = positions[i]
+            arrow.points[1] = positions[i] if velocities is None else (
+                positions[i] + ARROW_SECONDS * velocities[i])
+            arrow.color[:] = _rgba(_contact_color(states[i], slipping[i]))
+        axes = slots[3 + len(positions):]
+        for i, (rotation, translation) in enumerate(k.task_placements()):
+            for axis in range(3):
+                points = axes[3 * i + axis].points
+                points[0] = translation
+                points[1] = translation + AXIS_LENGTH * rotation[:, axis]
+
+
+def _contact_color(state: int, slipping: bool) -> ColorRGBA:
+    if state != IN_CONTACT:
+        return GREY
+    return RED if slipping else GREEN
+
+
+def _rgba(color: ColorRGBA) -> tuple:
+    return color.r, color.g, color.b, color.a

@@ -11,6 +11,7 @@ once, checks them by deserializing with rclpy, and then writes new values straig
 its buffer held).
 """
 
+import struct
 from typing import Callable, Optional
 
 from geometry_msgs.msg import (
@@ -28,6 +29,7 @@ from std_msgs.msg import Float64MultiArray, UInt8MultiArray
 from wbk_ros.wire.cdr import CDR_LITTLE_ENDIAN, LayoutError, padding, STAMP, UINT32
 
 MARKER_STAMP = (0x1A2B3C4D, 0x05060708)
+INT32 = struct.Struct('<i')
 
 
 class CdrWriter:
@@ -43,6 +45,17 @@ class CdrWriter:
         """Append an unsigned 32-bit integer."""
         self._align(4)
         self.data += UINT32.pack(value)
+
+    def int32(self, value: int) -> int:
+        """Append a signed 32-bit integer; return where it is."""
+        self._align(4)
+        offset = len(self.data)
+        self.data += INT32.pack(value)
+        return offset
+
+    def boolean(self, value: bool) -> None:
+        """Append a bool: one byte."""
+        self.data += b'\x01' if value else b'\x00'
 
     def string(self, text: str) -> None:
         """Append a string: UTF-8 length with the NUL, bytes, NUL; cut at a NUL, as rclpy does."""
