@@ -76,6 +76,8 @@ class WholeBodyKinematics:
             ('momentum', self._momentum))}
         """Read-only views handed out by Kinematics, made once."""
         self._q: Optional[np.ndarray] = None
+        self._zero_a = np.zeros(model.pin_model.nv)
+        """The joint acceleration of the drift's forward pass."""
         """The configuration of the last update, as given (not copied): Pinocchio's full one
         where mimics are driven here."""
         self._generation = 0
@@ -157,8 +159,7 @@ class WholeBodyKinematics:
         if self._drift_generation == generation:
             return
         model, data, frame = self.model.pin_model, self.data, self.reference_frame
-        pin.forwardKinematics(model, data, self._q, self._full_velocity(),
-                              np.zeros(model.nv))
+        pin.forwardKinematics(model, data, self._q, self._full_velocity(), self._zero_a)
         acceleration = (pin.getFrameClassicalAcceleration
                         if frame == pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
                         else pin.getFrameAcceleration)
