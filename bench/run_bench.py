@@ -107,15 +107,10 @@ def floor(model, q, v, contacts):
 def contacts_floor(model, q, v, contacts):
     """Return the contact-detection floor: the same FK and Jacobians, plus the RNEA term."""
     pin_model, data = model.pin_model, model.pin_model.createData()
-    ids = [model.frame_id(c) for c in contacts]
-    frame = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    kinematics = floor(model, q, v, contacts)
 
     def run():
-        pin.forwardKinematics(pin_model, data, q, v)
-        pin.updateFramePlacements(pin_model, data)
-        pin.computeJointJacobians(pin_model, data)
-        for i in ids:
-            pin.getFrameJacobian(pin_model, data, i, frame) @ v
+        kinematics()
         pin.nonLinearEffects(pin_model, data, q, v)
     return run
 

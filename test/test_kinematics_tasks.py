@@ -17,10 +17,12 @@ TALOS_TASKS = ('gripper_left_base_link', 'gripper_right_base_link', 'left_sole_l
 FRAMES = ('LOCAL', 'LOCAL_WORLD_ALIGNED', 'WORLD')
 
 
+@pytest.mark.parametrize('second_order', [False, True])
 @pytest.mark.parametrize('frame', FRAMES)
-def test_task_poses_twists_and_jacobian_match_finite_differences(talos, frame):
+def test_task_poses_twists_and_jacobian_match_finite_differences(talos, frame, second_order):
     q, v = random_state(talos, np.random.default_rng(4))
-    k = WholeBodyKinematics(talos, reference_frame=frame, task_frames=TALOS_TASKS).update(q, v)
+    k = WholeBodyKinematics(talos, reference_frame=frame, task_frames=TALOS_TASKS,
+                            second_order=second_order).update(q, v)
     jacobian, twists, poses = k.task_jacobian(), k.task_velocities(), k.task_poses()
     assert jacobian.shape == (6 * len(TALOS_TASKS), talos.nv)
     worst = 0.0
@@ -65,12 +67,13 @@ def published_velocities(model, frame, contacts, tasks, q, v):
     ('talos', ('left_sole_link', 'right_sole_link'), TALOS_TASKS[:2]),
     ('solo12', ('FL_FOOT', 'HR_FOOT'), ('FR_FOOT', 'base_link'))])
 @pytest.mark.parametrize('frame', FRAMES)
+@pytest.mark.parametrize('second_order', [False, True])
 def test_drift_is_the_time_derivative_of_what_is_published(robot, contacts, tasks, frame,
-                                                           request):
+                                                           second_order, request):
     model = request.getfixturevalue(robot)
     q, v = random_state(model, np.random.default_rng(9))
     k = WholeBodyKinematics(model, contact_frames=contacts, reference_frame=frame,
-                            task_frames=tasks).update(q, v)
+                            task_frames=tasks, second_order=second_order).update(q, v)
     contact_drift, task_drift = np.array(k.contact_drift()), np.array(k.task_drift())
     h = 1e-6
     plus = published_velocities(model, frame, contacts, tasks, model.integrate(q, h * v), v)
@@ -151,6 +154,11 @@ def test_centroidal_momentum_equals_the_sum_over_bodies(robot, path, request):
     after_drift = WholeBodyKinematics(model, contact_frames=[model.link_names[-1]]).update(q, v)
     after_drift.contact_drift()
     assert np.allclose(after_drift.centroidal_momentum(), momentum, rtol=1e-12, atol=1e-12)
+    second = WholeBodyKinematics(model, second_order=True).update(q, v)
+    assert np.allclose(second.centroidal_momentum(), momentum, rtol=1e-12, atol=1e-12)
+    assert np.allclose(second.com(), k.com(), atol=1e-14)
+    assert np.allclose(second.com_velocity(), k.com_velocity(), atol=1e-13)
+    assert np.allclose(second.link_poses(), k.link_poses(), atol=1e-14)
 
 
 def test_the_support_polygon_is_the_convex_hull_and_the_distance_is_signed():

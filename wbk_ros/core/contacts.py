@@ -65,6 +65,8 @@ class StanceTrigger:
 
 def stack_rows(jacobians: Sequence[np.ndarray], rows: int) -> np.ndarray:
     """Stack the first `rows` rows of each 6 x nv Jacobian: the (rows * k, nv) J_c."""
+    if rows == 6:
+        return np.concatenate(jacobians)
     return np.concatenate([jacobian[:rows] for jacobian in jacobians])
 
 

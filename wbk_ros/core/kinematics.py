@@ -29,12 +29,15 @@ class WholeBodyKinematics:
     def __init__(self, model: RobotModel, links: Optional[Sequence[str]] = None,
                  contact_frames: Sequence[str] = (), contact_model: 'str | ContactModel' = 'point',
                  reference_frame: 'str | pin.ReferenceFrame' = 'LOCAL_WORLD_ALIGNED',
-                 task_frames: Sequence[str] = ()):
+                 task_frames: Sequence[str] = (), second_order: bool = False):
         self.model = model
         self.data = model.pin_model.createData()
         self.link_names = tuple(links) if links else model.link_names
         self.contact_frames = tuple(contact_frames)
         self.task_frames = tuple(task_frames)
+        self.second_order = second_order
+        """Each update with v runs the second-order forward pass (v, zero joint acceleration):
+        drift, momentum, the CoM and task twists read it, not passes of their own."""
         self.contact_model = parse_contact_model(contact_model)
         self.reference_frame = parse_reference_frame(reference_frame)
         link_ids = [model.frame_id(name, 'link') for name in self.link_names]
@@ -83,6 +86,8 @@ class WholeBodyKinematics:
         self._generation = 0
         self._poses_generation = self._com_generation = self._aligned_generation = -1
         self._tasks_generation = self._drift_generation = self._momentum_generation = -1
+        self._twists_generation = self._second_order_generation = -1
+        """The update whose task twists, and whose second-order pass, are in the buffers."""
         self._aligned: list = []
         """The contact Jacobians in LOCAL_WORLD_ALIGNED, when the reference frame is another."""
 
@@ -96,7 +101,13 @@ class WholeBodyKinematics:
         model, data, frame = self.model.pin_model, self.data, self.reference_frame
         coupling = self._coupling
         self._q = q = q if coupling is None else coupling.expand_q(q)
-        pin.computeJointJacobians(model, data, q)
+        second_order = self.second_order and v is not None
+        if second_order:
+            self._v[:] = v
+            pin.forwardKinematics(model, data, q, self._full_velocity(), self._zero_a)
+            pin.computeJointJacobians(model, data)
+        else:
+            pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
         jacobians = self._jacobians
         for k, frame_id in enumerate(self._contact_ids):
@@ -110,6 +121,8 @@ class WholeBodyKinematics:
             if not self._residual_is_view:
                 self._velocities_flat.take(self._constraint_rows, 0, self._residual, 'clip')
         self._generation += 1
+        if second_order:
+            self._second_order_generation = self._generation
         return Kinematics(self, self._generation, v is not None)
 
     def _independent(self, jacobian: np.ndarray) -> np.ndarray:
@@ -132,17 +145,28 @@ class WholeBodyKinematics:
         """Return the last velocity in Pinocchio's layout (followers too where driven here)."""
         return self._v if self._coupling is None else self._coupling.expand_v(self._v)
 
-    def _tasks(self, generation: int, with_velocity: bool) -> None:
-        """Task frame Jacobians in reference_frame (and twists, with velocity), once per update."""
-        if self._tasks_generation == generation:
-            return
-        model, data, frame = self.model.pin_model, self.data, self.reference_frame
-        self._task_jacobians = [self._independent(pin.getFrameJacobian(model, data, i, frame))
-                                for i in self._task_ids]
-        if with_velocity:
-            for jacobian, twist in zip(self._task_jacobians, self._task_velocities):
-                jacobian.dot(self._v, twist)
-        self._tasks_generation = generation
+    def _tasks(self, generation: int) -> list:
+        """Task frame Jacobians in reference_frame, once per update."""
+        if self._tasks_generation != generation:
+            model, data, frame = self.model.pin_model, self.data, self.reference_frame
+            self._task_jacobians = [
+                self._independent(pin.getFrameJacobian(model, data, i, frame))
+                for i in self._task_ids]
+            self._tasks_generation = generation
+        return self._task_jacobians
+
+    def _task_twists(self, generation: int) -> np.ndarray:
+        """Return the task frame twists in reference_frame: J v, or the second-order pass's."""
+        if self._twists_generation != generation:
+            if self._second_order_generation == generation:
+                model, data, frame = self.model.pin_model, self.data, self.reference_frame
+                for i, twist in zip(self._task_ids, self._task_velocities):
+                    twist[:] = pin.getFrameVelocity(model, data, i, frame).vector
+            else:
+                for jacobian, twist in zip(self._tasks(generation), self._task_velocities):
+                    jacobian.dot(self._v, twist)
+            self._twists_generation = generation
+        return self._views['task_velocities']
 
     def _drift(self, generation: int) -> None:
         """
@@ -159,7 +183,9 @@ class WholeBodyKinematics:
         if self._drift_generation == generation:
             return
         model, data, frame = self.model.pin_model, self.data, self.reference_frame
-        pin.forwardKinematics(model, data, self._q, self._full_velocity(), self._zero_a)
+        if self._second_order_generation != generation:
+            pin.forwardKinematics(model, data, self._q, self._full_velocity(), self._zero_a)
+            self._second_order_generation = generation
         acceleration = (pin.getFrameClassicalAcceleration
                         if frame == pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
                         else pin.getFrameAcceleration)
@@ -175,11 +201,11 @@ class WholeBodyKinematics:
         """
         Return h_G = [linear; angular] momentum at the CoM, world-aligned, once per update.
 
-        After the drift's forward pass (same q and v) only the momentum itself is summed.
+        After a second-order pass of this update (same q and v) only the momentum is summed.
         """
         if self._momentum_generation != generation:
             model, data = self.model.pin_model, self.data
-            if self._drift_generation == generation:
+            if self._second_order_generation == generation:
                 momentum = pin.computeCentroidalMomentum(model, data)
             else:
                 momentum = pin.computeCentroidalMomentum(model, data, self._q,
@@ -208,6 +234,10 @@ class WholeBodyKinematics:
 
     def _center_of_mass(self, generation: int, view: str) -> np.ndarray:
         """Return the view `view` (com or com_velocity) of this generation, computed once."""
+        if self._com_generation != generation and self._second_order_generation == generation:
+            pin.centerOfMass(self.model.pin_model, self.data, pin.KinematicLevel.VELOCITY, False)
+            self._com[0], self._com[1] = self.data.com[0], self.data.vcom[0]
+            self._com_generation = generation
         if self._com_generation != generation:
             jacobian = pin.jacobianCenterOfMass(self.model.pin_model, self.data, False)
             if self._coupling is not None:
@@ -306,17 +336,14 @@ class Kinematics:
     def task_jacobian(self) -> np.ndarray:
         """Stacked task Jacobian: 6 rows per task frame, in reference_frame (6k x nv)."""
         owner = self._check()
-        owner._tasks(self._generation, self.has_velocity)
-        if not owner._task_jacobians:
-            return np.zeros((0, owner.model.nv))
-        return np.vstack(owner._task_jacobians)
+        jacobians = owner._tasks(self._generation)
+        return np.vstack(jacobians) if jacobians else np.zeros((0, owner.model.nv))
 
     def task_velocities(self) -> np.ndarray:
         """(k, 6) twists [linear; angular] of the task frames in reference_frame."""
         owner = self._check()
         self._require_velocity('task velocity')
-        owner._tasks(self._generation, True)
-        return owner._views['task_velocities']
+        return owner._task_twists(self._generation)
 
     def contact_drift(self) -> np.ndarray:
         """Jdot_c v, stacked as contact_residual: d/dt (J_c v) at constant v."""

@@ -162,7 +162,8 @@ class InputProcessor:
         config, old = self.config, self.encoder
         kinematics = WholeBodyKinematics(
             self.model, config.links or None, config.contact_frames, config.contact_model,
-            config.reference_frame, config.task_frames)
+            config.reference_frame, config.task_frames,
+            config.publish_drift or config.publish_momentum)
         contacts = ContactTracker(self.model, config, config.publish_leg_odometry)
         self.encoder = OutputEncoder(kinematics, self.sink, config, contacts)
         self.joint_reader.with_efforts = contacts.detection is ContactDetection.EFFORT
