@@ -52,15 +52,18 @@ class GaitSample:
     sole_forces: dict
     """Side -> force [N] on the robot at that sole, in the sole's frame."""
     joint_efforts: np.ndarray
-    """Quasi-static joint efforts of that support, in joint_names order."""
+    """Quasi-static joint efforts of that support, in joint_names order (empty if not asked)."""
 
 
 class SteppingGait:
     """Stepping in place: `sample(t)` gives joints and a base consistent with the stance sole."""
 
-    def __init__(self, model: RobotModel, slip_step: Optional[int] = None):
+    def __init__(self, model: RobotModel, slip_step: Optional[int] = None,
+                 with_efforts: bool = True):
         self.model = model
         self.slip_step = slip_step
+        self.with_efforts = with_efforts
+        """Compute the joint efforts (RNEA per sample); without, samples carry none."""
         """The step (0, 1, ...) during which the stance sole slides; None: it never does."""
         self.weight = pin.computeTotalMass(model.pin_model) * GRAVITY
         self.joint_names = model.joint_names
@@ -79,7 +82,8 @@ class SteppingGait:
         """Joint and base state at time t [s]."""
         stance = 'l' if int(t // STEP_PERIOD) % 2 == 0 else 'r'
         joint_q, joint_v = self._joints(t)
-        base_M_sole = self._base_M_soles(joint_q)[stance]
+        base_M_soles = self._base_M_soles(joint_q)
+        base_M_sole = base_M_soles[stance]
         offset, speed = self._slide(t)
         world_M_sole = self._world_M_sole[stance]
         world_M_sole = pin.SE3(world_M_sole.rotation, world_M_sole.translation + offset)
@@ -89,8 +93,12 @@ class SteppingGait:
         jacobian = pin.computeFrameJacobian(model, data, q, sole, pin.ReferenceFrame.LOCAL)
         sole_twist = np.concatenate([world_M_sole.rotation.T @ speed, np.zeros(3)])
         base_twist = np.linalg.solve(jacobian[:, :6], sole_twist - jacobian[:, 6:] @ joint_v)
-        v = np.concatenate([base_twist, joint_v])
-        forces, efforts = self._support(q, v, stance)
+        loads = {side: np.array([0.0, 0.0, self.weight * (1.0 if side == stance else SWING_LOAD)])
+                 for side in 'lr'}
+        forces = {side: (world_M_base * base_M_soles[side]).rotation.T @ load
+                  for side, load in loads.items()}
+        efforts = (self._efforts(q, np.concatenate([base_twist, joint_v]), loads)
+                   if self.with_efforts else np.zeros(0))
         return GaitSample(joint_q, joint_v, q[:7].copy(), base_twist, stance, forces, efforts)
 
     def _slide(self, t: float) -> tuple:
@@ -102,27 +110,17 @@ class SteppingGait:
         return (np.array([SLIDE_SPEED * sliding, 0.0, 0.0]),
                 np.array([SLIDE_SPEED if moving else 0.0, 0.0, 0.0]))
 
-    def _support(self, q: np.ndarray, v: np.ndarray, stance: str) -> tuple:
-        """
-        Sole forces and the quasi-static efforts `tau = h(q, v) - sum J_i^T f_i` they imply.
-
-        The body weight pushes up on the stance sole, a trace of it on the swing sole; the
-        world-vertical forces are given to the sensors in their sole frames.
-        """
+    def _efforts(self, q: np.ndarray, v: np.ndarray, loads: dict) -> np.ndarray:
+        """Quasi-static efforts `tau = h(q, v) - sum J_i^T f_i` of the soles' world loads."""
         model, data = self.model.pin_model, self._data
         pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
         tau = pin.nonLinearEffects(model, data, q, v)
-        forces = {}
         for side, frame_id in self._sole_ids.items():
-            load = self.weight * (1.0 if side == stance else SWING_LOAD)
             jacobian = pin.getFrameJacobian(model, data, frame_id,
                                             pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-            tau -= jacobian[:3].T @ np.array([0.0, 0.0, load])
-            forces[side] = data.oMf[frame_id].rotation.T @ np.array([0.0, 0.0, load])
-        efforts = np.array([tau[self.model.joint_slots[name].idx_v]
-                            for name in self.joint_names])
-        return forces, efforts
+            tau -= jacobian[:3].T @ loads[side]
+        return np.array([tau[self.model.joint_slots[name].idx_v] for name in self.joint_names])
 
     def _joints(self, t: float) -> tuple:
         """Joint positions and velocities by the scripted pattern, in joint_names order."""

@@ -67,7 +67,8 @@ def main(args: list = None) -> int:
     node_process = start_node(options.detection) if options.with_node else None
     rclpy.init(args=argv)
     executor = SingleThreadedExecutor()
-    nodes = [DemoSource(options.rate, SLIP_STEP if options.slip else None)]
+    nodes = [DemoSource(options.rate, SLIP_STEP if options.slip else None,
+                        with_efforts=options.detection == 'effort' or not options.with_node)]
     if not options.no_status:
         nodes.append(StatusMonitor())
     for node in nodes:

@@ -26,10 +26,11 @@ from wbk_ros.resources import config_file
 class DemoSource(Node):
     """Publishes stepping in place: odometry and sole wrenches, then the joint state."""
 
-    def __init__(self, rate_hz: float = 500.0, slip_step: Optional[int] = None, **kwargs):
+    def __init__(self, rate_hz: float = 500.0, slip_step: Optional[int] = None,
+                 with_efforts: bool = True, **kwargs):
         super().__init__('wbk_demo', **kwargs)
         urdf = config_file(DEMO_URDF).read_text()
-        self.gait = SteppingGait(RobotModel.from_xml(urdf), slip_step)
+        self.gait = SteppingGait(RobotModel.from_xml(urdf), slip_step, with_efforts)
         self.pub_description = self.create_publisher(String, 'robot_description', LATCHED_QOS)
         self.pub_odom = self.create_publisher(Odometry, 'odom', 10)
         self.pub_joints = self.create_publisher(JointState, 'joint_states', 10)
