@@ -62,7 +62,7 @@ def median_us(function, repeat: int = 2000, rounds: int = 5) -> float:
     return float(min(medians) * 1e6)
 
 
-def interleaved_us(functions: list, repeat: int = 2000, rounds: int = 5) -> list:
+def interleaved_us(functions: list, repeat: int = 2700, rounds: int = 9) -> list:
     """
     Time of one call of each function [us], their rounds interleaved: the lowest round medians.
 

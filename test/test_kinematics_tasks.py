@@ -159,6 +159,10 @@ def test_centroidal_momentum_equals_the_sum_over_bodies(robot, path, request):
     assert np.allclose(second.com(), k.com(), atol=1e-14)
     assert np.allclose(second.com_velocity(), k.com_velocity(), atol=1e-13)
     assert np.allclose(second.link_poses(), k.link_poses(), atol=1e-14)
+    after_effects = WholeBodyKinematics(model).update(q, v)
+    after_effects.nonlinear_effects()
+    assert np.allclose(after_effects.com_velocity(), k.com_velocity(), atol=1e-13)
+    assert np.allclose(after_effects.centroidal_momentum(), momentum, rtol=1e-12, atol=1e-12)
 
 
 def test_the_support_polygon_is_the_convex_hull_and_the_distance_is_signed():

@@ -87,7 +87,9 @@ class WholeBodyKinematics:
         self._poses_generation = self._com_generation = self._aligned_generation = -1
         self._tasks_generation = self._drift_generation = self._momentum_generation = -1
         self._twists_generation = self._second_order_generation = -1
-        """The update whose task twists, and whose second-order pass, are in the buffers."""
+        self._velocity_pass_generation = -1
+        """The update whose task twists, second-order pass (v, zero joint acceleration) and
+        forward pass with v (that one, or RNEA's) are in the buffers."""
         self._aligned: list = []
         """The contact Jacobians in LOCAL_WORLD_ALIGNED, when the reference frame is another."""
 
@@ -122,7 +124,7 @@ class WholeBodyKinematics:
                 self._velocities_flat.take(self._constraint_rows, 0, self._residual, 'clip')
         self._generation += 1
         if second_order:
-            self._second_order_generation = self._generation
+            self._second_order_generation = self._velocity_pass_generation = self._generation
         return Kinematics(self, self._generation, v is not None)
 
     def _independent(self, jacobian: np.ndarray) -> np.ndarray:
@@ -158,7 +160,7 @@ class WholeBodyKinematics:
     def _task_twists(self, generation: int) -> np.ndarray:
         """Return the task frame twists in reference_frame: J v, or the second-order pass's."""
         if self._twists_generation != generation:
-            if self._second_order_generation == generation:
+            if self._velocity_pass_generation == generation:
                 model, data, frame = self.model.pin_model, self.data, self.reference_frame
                 for i, twist in zip(self._task_ids, self._task_velocities):
                     twist[:] = pin.getFrameVelocity(model, data, i, frame).vector
@@ -185,7 +187,7 @@ class WholeBodyKinematics:
         model, data, frame = self.model.pin_model, self.data, self.reference_frame
         if self._second_order_generation != generation:
             pin.forwardKinematics(model, data, self._q, self._full_velocity(), self._zero_a)
-            self._second_order_generation = generation
+            self._second_order_generation = self._velocity_pass_generation = generation
         acceleration = (pin.getFrameClassicalAcceleration
                         if frame == pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
                         else pin.getFrameAcceleration)
@@ -201,11 +203,11 @@ class WholeBodyKinematics:
         """
         Return h_G = [linear; angular] momentum at the CoM, world-aligned, once per update.
 
-        After a second-order pass of this update (same q and v) only the momentum is summed.
+        After a forward pass with v of this update (same q and v) only the momentum is summed.
         """
         if self._momentum_generation != generation:
             model, data = self.model.pin_model, self.data
-            if self._second_order_generation == generation:
+            if self._velocity_pass_generation == generation:
                 momentum = pin.computeCentroidalMomentum(model, data)
             else:
                 momentum = pin.computeCentroidalMomentum(model, data, self._q,
@@ -215,9 +217,16 @@ class WholeBodyKinematics:
         return self._views['momentum']
 
     def _nonlinear_effects(self, with_velocity: bool) -> np.ndarray:
-        """h(q, v) [N m, N]: gravity and velocity terms, in the independent joints."""
+        """
+        Return h(q, v) [N m, N]: gravity and velocity terms, in the independent joints.
+
+        RNEA's forward pass leaves the joint velocities of this update in the data: the CoM
+        velocity and the momentum read them then.
+        """
         model, coupling = self.model.pin_model, self._coupling
         v = self._v if with_velocity else np.zeros(self.model.nv)
+        if with_velocity:
+            self._velocity_pass_generation = self._generation
         if coupling is None:
             return pin.nonLinearEffects(model, self.data, self._q, v)
         effects = pin.nonLinearEffects(model, self.data, self._q, coupling.expand_v(v))
@@ -234,7 +243,7 @@ class WholeBodyKinematics:
 
     def _center_of_mass(self, generation: int, view: str) -> np.ndarray:
         """Return the view `view` (com or com_velocity) of this generation, computed once."""
-        if self._com_generation != generation and self._second_order_generation == generation:
+        if self._com_generation != generation and self._velocity_pass_generation == generation:
             pin.centerOfMass(self.model.pin_model, self.data, pin.KinematicLevel.VELOCITY, False)
             self._com[0], self._com[1] = self.data.com[0], self.data.vcom[0]
             self._com_generation = generation

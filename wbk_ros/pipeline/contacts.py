@@ -110,6 +110,14 @@ class ContactTracker:
             forces[:] = self.normal_forces
             self.normal_forces = forces
 
+    def keep_leg_in(self, values: np.ndarray) -> None:
+        """Write leg odometry into `values` from now on: a twist, then its 6 x 6 covariance."""
+        values[:6], values[6:] = self._leg.twist, self._leg.covariance.reshape(-1)
+        self._leg = LegOdometry(values[:6], values[6:].reshape(6, 6), True)
+        if self.leg is not None:
+            self.leg = LegOdometry(self._leg.twist, self._leg.covariance,
+                                   self.leg.angular_from_contacts)
+
     @property
     def states(self) -> np.ndarray:
         """Each contact's state: 1 in contact, 0 not, 2 unknown."""
@@ -165,11 +173,13 @@ class ContactTracker:
             if NOT_IN_CONTACT in states or UNKNOWN in states:
                 stacked = stacked[np.repeat(self.trigger.states == IN_CONTACT, self.rows)]
         angular = state.v[3:6] if state.base_known else None
-        leg = leg_odometry(stacked, self.rows, state.v, angular, self._leg)
+        out = self._leg
+        leg = leg_odometry(stacked, self.rows, state.v, angular, out)
         to_base = state.base_from_root
-        self.leg = leg if to_base is None else LegOdometry(
-            to_base.dot(leg.twist), to_base.dot(leg.covariance).dot(to_base.T),
-            leg.angular_from_contacts)
+        if to_base is not None:
+            out.twist[:] = to_base.dot(leg.twist)
+            out.covariance[:] = to_base.dot(leg.covariance).dot(to_base.T)
+        self.leg = LegOdometry(out.twist, out.covariance, leg.angular_from_contacts)
 
     def _wrench_forces(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> list:
         forces = self.normal_forces

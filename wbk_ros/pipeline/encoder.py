@@ -105,6 +105,8 @@ class OutputEncoder:
         if self.contacts.with_leg_odometry:
             self.leg_odometry = FramedMessage(TwistWithCovarianceStamped,
                                               conversions.fill_twist_with_covariance, (42,))
+            self._leg_message = None
+            """The message (of one base frame) whose numbers the tracker writes into."""
             self._send_leg_odometry = sink.add(outputs.LEG_ODOMETRY)
             opened.append(outputs.LEG_ODOMETRY)
         return opened
@@ -158,14 +160,13 @@ class OutputEncoder:
 
     def send_leg_odometry(self, stamp: tuple, base_frame: str) -> None:
         """Send the tracker's leg odometry, if it has one, stamped (sec, nanosec)."""
-        leg = self.contacts.leg
-        if leg is None:
+        if self.contacts.leg is None:
             return
         message = self.leg_odometry.framed(base_frame)
+        if message is not self._leg_message:
+            self._leg_message = message
+            self.contacts.keep_leg_in(message.values)
         message.buffer[STAMP_BYTES] = STAMP.pack(*stamp)
-        values = message.values
-        values[:6] = leg.twist
-        values[6:] = leg.covariance.reshape(-1)
         self._send_leg_odometry(message.buffer)
 
     def _send_velocities(self, k: Kinematics) -> None:
