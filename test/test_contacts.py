@@ -14,13 +14,13 @@ from wbk_ros.core.contacts import (
     UNMEASURED_VARIANCE,
 )
 
-needs_helper = pytest.mark.skipif(contacts._normal_equations is None,
-                                  reason='_normal_equations.c is not built in this tree')
+needs_helper = pytest.mark.skipif(contacts._stance is None,
+                                  reason='_stance.c is not built in this tree')
 
 
 @pytest.fixture
 def without_helper(monkeypatch):
-    monkeypatch.setattr(contacts, '_normal_equations', None)
+    monkeypatch.setattr(contacts, '_stance', None)
 
 
 def talos_stack(talos, rows, seed=0):
@@ -33,7 +33,7 @@ def talos_stack(talos, rows, seed=0):
 def solved_both_ways(monkeypatch, solve):
     """Return solve() with the compiled helper, then with Eigen's fallback."""
     with_helper = solve()
-    monkeypatch.setattr(contacts, '_normal_equations', None)
+    monkeypatch.setattr(contacts, '_stance', None)
     return with_helper, solve()
 
 
@@ -76,7 +76,7 @@ def test_the_fit_is_the_least_squares_of_the_stance_rows(talos, without_helper):
 
 @needs_helper
 def test_the_helper_refuses_wrong_shapes_and_non_float_arrays():
-    helper = contacts._normal_equations
+    helper = contacts._stance
     with pytest.raises(ValueError):
         helper.forces(np.zeros((6, 10)), np.zeros(12), np.zeros(12), 3, np.zeros(6), np.zeros(2))
     with pytest.raises(TypeError):
@@ -84,6 +84,19 @@ def test_the_helper_refuses_wrong_shapes_and_non_float_arrays():
                           np.zeros(6), np.zeros(36))
     assert helper.base_twist(np.zeros((6, 10)), np.zeros(10), None, 1e-6, 1e6, np.zeros(6),
                              np.zeros(36)) is False
+
+
+@pytest.mark.parametrize('rows', [3, 6])
+def test_fast_contacts_by_the_helper_and_by_python_agree_with_norms(rows, monkeypatch):
+    rng = np.random.default_rng(rows)
+    for _ in range(20):
+        residual = rng.standard_normal(4 * rows) * 0.05
+        expected = sum(1 << i for i, block in enumerate(residual.reshape(4, rows))
+                       if block @ block > 0.05 ** 2)
+        helper, python = solved_both_ways(
+            monkeypatch, lambda: contacts.fast_contacts(residual, rows, 0.05 ** 2))
+        monkeypatch.undo()
+        assert helper == python == expected
 
 
 def test_default_thresholds_are_shares_of_the_weight(talos):

@@ -7,15 +7,16 @@ Stance is a Schmitt trigger on each contact's normal force; the forces may come 
 efforts (quasi-static); leg odometry is the base twist that brings the stance contacts to rest.
 """
 
+import math
 from typing import NamedTuple, Optional, Sequence
 
 import eigenpy
 import numpy as np
 
 try:
-    from wbk_ros.core import _normal_equations
+    from wbk_ros.core import _stance
 except ImportError:
-    _normal_equations = None
+    _stance = None
 
 NOT_IN_CONTACT, IN_CONTACT, UNKNOWN = 0, 1, 2
 """Contact states as `~/contact_states` carries them."""
@@ -30,6 +31,20 @@ RANK_TOLERANCE = 1e-9
 """Pivots below this share of the largest count as zero (rank of the base block)."""
 IDENTITY = {3: np.eye(3), 6: np.eye(6)}
 UNMEASURED = np.eye(3) * UNMEASURED_VARIANCE
+
+
+def fast_contacts(residual: np.ndarray, rows: int, threshold_squared: float) -> int:
+    """
+    Return a bit mask: bit i set where contact i's residual rows exceed the threshold's square.
+
+    One compiled call where the helper is built (it runs on every update with velocities);
+    Python floats otherwise.
+    """
+    if _stance is not None:
+        return _stance.fast_contacts(residual, rows, threshold_squared)
+    values = residual.tolist()
+    return sum(1 << i for i in range(len(values) // rows)
+               if math.fsum(x * x for x in values[i * rows:(i + 1) * rows]) > threshold_squared)
 
 
 def default_thresholds(mass: float, contacts: int, gravity: float = 9.81) -> tuple:
@@ -79,13 +94,13 @@ def forces_from_efforts(stacked: np.ndarray, rows: int, effects: np.ndarray,
     squares, `stacked` being the contacts' stacked J_c (C-contiguous). With LOCAL_WORLD_ALIGNED
     Jacobians each f_i is the force (then torque) on the robot at the contact frame's origin in
     world axes: its normal force is f_i[2], written into `normal` if given. The normal equations
-    are solved in one compiled call (`_normal_equations.c`); contacts the joints cannot tell
+    are solved in one compiled call (`_stance.c`); contacts the joints cannot tell
     apart, or a tree the helper was not built in, take Eigen's pivoting QR.
     """
     normal = np.empty(len(stacked) // rows) if normal is None else normal
-    if _normal_equations is not None:
+    if _stance is not None:
         forces = np.empty(len(stacked))
-        if _normal_equations.forces(stacked, effects, efforts, rows, forces, normal):
+        if _stance.forces(stacked, effects, efforts, rows, forces, normal):
             return forces.reshape(-1, rows)
     forces = eigenpy.ColPivHouseholderQR(stacked[:, 6:].T).solve(effects[6:] - efforts[6:])
     normal[:] = forces[2::rows]
@@ -130,8 +145,8 @@ def _fit(stacked: np.ndarray, v: np.ndarray, angular: Optional[np.ndarray], twis
     False where the rows do not determine the unknowns. One compiled call where the helper is
     built; Eigen's Cholesky otherwise.
     """
-    if _normal_equations is not None:
-        return _normal_equations.base_twist(stacked, v, angular, VELOCITY_VARIANCE_FLOOR,
+    if _stance is not None:
+        return _stance.base_twist(stacked, v, angular, VELOCITY_VARIANCE_FLOOR,
                                             UNMEASURED_VARIANCE, twist, covariance)
     inverse, rss = _fit_by_eigen(stacked, v, angular, twist)
     if inverse is None:

@@ -23,6 +23,7 @@ from wbk_ros.core import (
 )
 from wbk_ros.core.contacts import (
     default_thresholds,
+    fast_contacts,
     forces_from_efforts,
     IN_CONTACT,
     leg_odometry,
@@ -74,17 +75,13 @@ class ContactTracker:
             self.trigger.states[:] = IN_CONTACT
         self.normal_forces = np.full(count, math.nan)
         """Normal force [N] along world +z of each contact at the last update; NaN unknown."""
-        self.slipping = (False,) * count
-        """In contact and faster than slip_threshold at the last update with velocities."""
-        self._any_slipping = False
-        self._rows_of = [slice(i * self.rows, (i + 1) * self.rows) for i in range(count)]
-        """Each contact's entries in the stacked residual."""
+        self._slipping_mask = 0
+        """Bit i: contact i is in contact and faster than slip_threshold (last update)."""
         self.slips = 0
         """Slips since start: a contact in contact going above slip_threshold."""
         self.with_leg_odometry = with_leg_odometry and model.floating_base and count > 0
         self.leg: Optional[LegOdometry] = None
         """Leg odometry of the last update (in base_frame); None when no contact stood."""
-        self._slip_threshold = config.slip_threshold
         self._slip_squared = config.slip_threshold ** 2
         self._stale_after_ns = int(config.odom_timeout * 1e9)
         self._index = {frame: i for i, frame in enumerate(self.frames)}
@@ -204,28 +201,19 @@ class ContactTracker:
         return forces.tolist()
 
     def _check_slips(self, residual: np.ndarray) -> None:
-        """
-        Mark contacts in contact moving faster than slip_threshold; count new slips.
-
-        One dot product decides while nothing moves that fast; the per-contact norms are then
-        taken on Python floats, cheaper than numpy calls on a few numbers.
-        """
-        if residual.dot(residual) <= self._slip_squared:
-            if self._any_slipping:
-                self._mark_slipping((False,) * len(self.frames))
-            return
-        values, threshold = residual.tolist(), self._slip_threshold
-        now = tuple(math.hypot(*values[rows]) > threshold for rows in self._rows_of)
+        """Mark contacts in contact moving faster than slip_threshold; count new slips."""
+        fast = fast_contacts(residual, self.rows, self._slip_squared)
         if self.measures_forces:
-            now = tuple(fast and state == IN_CONTACT
-                        for fast, state in zip(now, self.trigger.states.tolist()))
-        if now != self.slipping:
-            self._mark_slipping(now)
+            fast &= sum(1 << i for i, state in enumerate(self.trigger.states.tolist())
+                        if state == IN_CONTACT)
+        if fast != self._slipping_mask:
+            self.slips += bin(fast & ~self._slipping_mask).count('1')
+            self._slipping_mask = fast
 
-    def _mark_slipping(self, now: tuple) -> None:
-        self.slips += sum(1 for fast, was in zip(now, self.slipping) if fast and not was)
-        self.slipping = now
-        self._any_slipping = any(now)
+    @property
+    def slipping(self) -> tuple:
+        """In contact and faster than slip_threshold at the last update with velocities."""
+        return tuple(bool(self._slipping_mask >> i & 1) for i in range(len(self.frames)))
 
     def forget(self) -> None:
         """Drop held wrenches (time ran back): their contacts are unknown until new ones."""

@@ -2,13 +2,14 @@
  * Copyright 2026 wbk_ros developers
  * SPDX-License-Identifier: Apache-2.0
  *
- * The two small least-squares problems of stance contacts, each in one call: contact forces from
- * joint efforts, and the base twist that brings the stance contacts to rest (leg odometry).
+ * The per-update numerics of stance contacts, each in one call: which contacts move faster than
+ * the slip threshold, contact forces from joint efforts, and the base twist that brings the
+ * stance contacts to rest (leg odometry).
  *
- * Both are normal equations of a few unknowns (6 to 48) solved by Cholesky. From Python each is
- * a dozen numpy and Eigen calls of a few microseconds apiece, more than the arithmetic; here it
- * is one call. An ill-conditioned system returns a refusal, and the caller falls back to a
- * pivoting QR (contacts.py), which also serves where this module is not built.
+ * The two least squares are normal equations of a few unknowns (6 to 48) solved by Cholesky.
+ * From Python each is a dozen numpy and Eigen calls of a few microseconds apiece, more than the
+ * arithmetic; here it is one call. An ill-conditioned system returns a refusal, and the caller
+ * falls back to a pivoting QR (contacts.py), which also serves where this module is not built.
  */
 
 #define PY_SSIZE_T_CLEAN
@@ -333,7 +334,54 @@ release_stacked:
     return PyBool_FromLong(status == 0);
 }
 
+/* fast_contacts(residual, rows, threshold_squared) -> int: bit i set where contact i's rows of
+ * the stacked residual have a squared norm above the threshold. */
+static PyObject *fast_contacts(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    Py_buffer residual;
+    Py_ssize_t rows, count;
+    double threshold;
+    unsigned long long mask = 0;
+
+    (void)module;
+    if (nargs != 3) {
+        PyErr_SetString(PyExc_TypeError,
+                        "fast_contacts(residual, rows, threshold_squared) takes 3 arguments");
+        return NULL;
+    }
+    rows = PyLong_AsSsize_t(args[1]);
+    threshold = PyFloat_AsDouble(args[2]);
+    if (PyErr_Occurred()) {
+        return NULL;
+    }
+    if (get_buffer(args[0], &residual, 0, "residual") < 0) {
+        return NULL;
+    }
+    count = rows > 0 ? doubles(&residual) / rows : 0;
+    if (rows <= 0 || doubles(&residual) % rows != 0 || count > 64) {
+        PyBuffer_Release(&residual);
+        PyErr_SetString(PyExc_ValueError, "fast_contacts: rows > 0 dividing the residual, "
+                                          "at most 64 contacts");
+        return NULL;
+    }
+    for (Py_ssize_t i = 0; i < count; ++i) {
+        const double *r = (const double *)residual.buf + i * rows;
+        double sum = 0.0;
+        for (Py_ssize_t k = 0; k < rows; ++k) {
+            sum += r[k] * r[k];
+        }
+        if (sum > threshold) {
+            mask |= 1ULL << i;
+        }
+    }
+    PyBuffer_Release(&residual);
+    return PyLong_FromUnsignedLongLong(mask);
+}
+
 static PyMethodDef methods[] = {
+    {"fast_contacts", (PyCFunction)(void (*)(void))fast_contacts, METH_FASTCALL,
+     "fast_contacts(residual, rows, threshold_squared) -> int: bit i set where contact i's\n"
+     "rows of the stacked residual have a squared norm above threshold_squared."},
     {"forces", (PyCFunction)(void (*)(void))forces, METH_FASTCALL,
      "forces(stacked, effects, efforts, rows, out, normal) -> bool: solve (A A^T) f =\n"
      "A (effects - efforts)[6:], A = stacked[:, 6:], into out, and each contact's f[2] into\n"
@@ -348,11 +396,11 @@ static PyMethodDef methods[] = {
 };
 
 static struct PyModuleDef module = {
-    PyModuleDef_HEAD_INIT, "_normal_equations",
-    "The small least-squares problems of stance contacts, each in one call.", -1, methods,
+    PyModuleDef_HEAD_INIT, "_stance",
+    "The per-update numerics of stance contacts, each in one call.", -1, methods,
 };
 
-PyMODINIT_FUNC PyInit__normal_equations(void)
+PyMODINIT_FUNC PyInit__stance(void)
 {
     return PyModule_Create(&module);
 }
