@@ -147,7 +147,7 @@ def _fit(stacked: np.ndarray, v: np.ndarray, angular: Optional[np.ndarray], twis
     """
     if _stance is not None:
         return _stance.base_twist(stacked, v, angular, VELOCITY_VARIANCE_FLOOR,
-                                            UNMEASURED_VARIANCE, twist, covariance)
+                                  UNMEASURED_VARIANCE, twist, covariance)
     inverse, rss = _fit_by_eigen(stacked, v, angular, twist)
     if inverse is None:
         return False
