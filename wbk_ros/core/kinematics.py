@@ -103,9 +103,10 @@ class WholeBodyKinematics:
         model, data, frame = self.model.pin_model, self.data, self.reference_frame
         coupling = self._coupling
         self._q = q = q if coupling is None else coupling.expand_q(q)
+        if v is not None:
+            self._v[:] = v
         second_order = self.second_order and v is not None
         if second_order:
-            self._v[:] = v
             pin.forwardKinematics(model, data, q, self._full_velocity(), self._zero_a)
             pin.computeJointJacobians(model, data)
         else:
@@ -117,7 +118,6 @@ class WholeBodyKinematics:
             jacobians[k] = jacobian if coupling is None else jacobian.dot(coupling.fold)
         if v is not None:
             velocity = self._v
-            velocity[:] = v
             for jacobian, twist in zip(jacobians, self._velocities):
                 jacobian.dot(velocity, twist)
             if not self._residual_is_view:

@@ -34,7 +34,7 @@ from wbk_ros.core.contacts import (
     UNKNOWN,
 )
 from wbk_ros.pipeline.config import Config
-from wbk_ros.wire.inputs import WrenchMessage, WrenchReader
+from wbk_ros.wire.inputs import WrenchReader
 
 
 @dataclass
@@ -120,7 +120,7 @@ class ContactTracker:
         """Each contact's state: 1 in contact, 0 not, 2 unknown."""
         return self.trigger.states
 
-    def take_wrench(self, frame: str, data: bytes, clock_ns) -> Optional[WrenchMessage]:
+    def take_wrench(self, frame: str, data: bytes, clock_ns) -> None:
         """
         Hold a serialized WrenchStamped for contact `frame`; StateError or FrameError if unfit.
 
@@ -129,7 +129,7 @@ class ContactTracker:
         """
         i = self._index.get(frame)
         if i is None:
-            return None
+            return
         self._wrenches[i] = None
         msg = self._readers[i].read(data)
         if not all(map(math.isfinite, msg.force)):
@@ -140,7 +140,6 @@ class ContactTracker:
                 msg.frame_id, 'wrench frame')
         stamp_ns = msg.sec * 1_000_000_000 + msg.nanosec or clock_ns()
         self._wrenches[i] = _HeldWrench(frame_id, np.array(msg.force), stamp_ns)
-        return msg
 
     def update(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> None:
         """Judge stance, slips and leg odometry at the kinematics of a published update."""
