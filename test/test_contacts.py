@@ -87,14 +87,14 @@ def test_the_helper_refuses_wrong_shapes_and_non_float_arrays():
 
 
 @pytest.mark.parametrize('rows', [3, 6])
-def test_fast_contacts_by_the_helper_and_by_python_agree_with_norms(rows, monkeypatch):
+def test_contacts_above_speed_by_the_helper_and_by_python_agree_with_norms(rows, monkeypatch):
     rng = np.random.default_rng(rows)
     for _ in range(20):
         residual = rng.standard_normal(4 * rows) * 0.05
         expected = sum(1 << i for i, block in enumerate(residual.reshape(4, rows))
                        if block @ block > 0.05 ** 2)
         helper, python = solved_both_ways(
-            monkeypatch, lambda: contacts.fast_contacts(residual, rows, 0.05 ** 2))
+            monkeypatch, lambda: contacts.contacts_above_speed(residual, rows, 0.05 ** 2))
         monkeypatch.undo()
         assert helper == python == expected
 

@@ -143,7 +143,7 @@ def test_a_wrench_that_cannot_be_used_makes_its_contact_unknown(problem, reason)
     if reason:
         assert p.health.rejected[reason] == 1
     else:
-        assert p.encoder.contacts.stale_count == 1
+        assert p.snapshot().contacts.stale_count == 1
     values = take_snapshot(p, 1.0, now_ns=0).contacts.values
     assert values['l_sole state'] == 'unknown' and values['r_sole state'] == 'in contact'
 
@@ -179,7 +179,7 @@ def test_efforts_give_the_drawn_contact_forces_and_states(robot, feet, contact_m
         estimated = np.array(forces(sink))
         assert np.allclose(estimated, drawn[:, 2], rtol=1e-6, atol=1e-6 * weight)
         assert states(sink)[0] == IN_CONTACT and states(sink)[-1] == NOT_IN_CONTACT
-    assert p.encoder.contacts.trigger.force_on == pytest.approx(on)
+    assert p.snapshot().contacts.force_on == pytest.approx(on)
 
 
 def test_a_joint_state_without_efforts_leaves_the_states_unknown(solo12):
@@ -295,7 +295,7 @@ def test_slips_count_only_in_stance(solo12):
             p.on_wrench(foot, wrench('base_link', (0, 0, load), at))
         feed(p, solo12, q, v, at=at)
     contacts = take_snapshot(p, 1.0, now_ns=0).contacts
-    assert contacts.level == OK and p.encoder.contacts.slips == 0
+    assert contacts.level == OK and p.snapshot().contacts.slips == 0
     assert float(contacts.values['HR_FOOT |J_c v| [m/s]']) > 0.05
     v[6:9] += 1.0
     feed(p, solo12, q, v, at=1.03)

@@ -91,7 +91,7 @@ def test_drift_and_momentum_topics_carry_the_core_numbers(solo12):
                         markers_rate=0.0)
     q, v = random_state(solo12, np.random.default_rng(6))
     feed(p, solo12, q, v)
-    k = p.last_kinematics
+    k = p.last_result.kinematics
     drift = last(sink, '~/contact_drift', Float64MultiArray)
     assert [(d.label, d.size) for d in drift.layout.dim] == [('contact', 2), ('component', 3)]
     assert np.array_equal(np.array(drift.data), k.contact_drift())
@@ -136,7 +136,7 @@ def test_markers_show_the_com_the_support_polygon_arrows_by_state_and_task_axes(
                             ('task_axes', 5)}
     for marker in first.markers[1:]:
         assert (marker.header.frame_id, marker.header.stamp) == ('odom', stamp(1.0))
-    k = p.last_kinematics
+    k = p.last_result.kinematics
     com = markers[('com', 0)].pose.position
     assert np.allclose([com.x, com.y, com.z], k.com())
     soles = np.array([placement(DEMO, q, sole).translation for sole in SOLES])

@@ -81,7 +81,7 @@ def assert_same_bytes(ours: bytes, msg, values: int) -> None:
 
 
 def patched(framed: FramedMessage, frame: str, stamp: tuple, numbers: np.ndarray) -> bytes:
-    message = framed.framed(frame)
+    message = framed.frame(frame)
     message.buffer[STAMP_BYTES] = STAMP.pack(*stamp)
     message.values[:] = numbers
     return message.serialized()
@@ -98,7 +98,7 @@ def stamped(msg, frame: str, stamp: tuple):
 def test_pose_array_bytes(poses, frame, stamp, first_frame):
     framed = FramedMessage(lambda: conversions.pose_array(len(poses)),
                            conversions.fill_pose_array, poses.shape)
-    framed.framed(first_frame)
+    framed.frame(first_frame)
     msg = conversions.pose_array(len(poses))
     conversions.fill_pose_array(msg, poses)
     assert_same_bytes(patched(framed, frame, stamp, poses), stamped(msg, frame, stamp),

@@ -18,8 +18,10 @@ from wbk_ros.bag.reader import BagDamage, BagError, open_bag, Record
 from wbk_ros.bag.sink import BagSink, resolve
 from wbk_ros.core import ConfigError, ContactDetection, FrameError, ModelError, RobotModel
 from wbk_ros.pipeline.config import Config, config_from_values
+from wbk_ros.pipeline.events import ProcessorListener
 from wbk_ros.pipeline.logs import ThrottledLog
 from wbk_ros.pipeline.processor import InputProcessor
+from wbk_ros.pipeline.result import UpdateResult
 from wbk_ros.pipeline.topic_names import wrench_topic
 
 STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
@@ -32,6 +34,31 @@ PROGRESS_MIN_SECONDS = 5.0
 
 class Refused(Exception):
     """The run cannot start; the text says why in one line."""
+
+
+class RunEvents(ProcessorListener):
+    """What a run learns from the processor's events: damage, updates, the report's rows."""
+
+    def __init__(self, record: Optional[report.RunRecord], rows: int):
+        self.record = record
+        self.rows = rows
+        self.updates = 0
+        self.damaged = False
+        """A message was refused as malformed: in a bag that is damage (rmw wrote whole CDR)."""
+
+    def on_update(self, result: UpdateResult) -> None:
+        """Count the update; keep its numbers for the report when it had velocities."""
+        self.updates += 1
+        k = result.kinematics
+        if self.record is not None and k.has_velocity:
+            com, com_velocity = k.com(), k.com_velocity()
+            self.record.add(result.received_ns, k.contact_residual().reshape(-1, self.rows),
+                            com, com_velocity, result.contact_states)
+
+    def on_rejection(self, reason: str, text: str) -> None:
+        """Note a malformed message."""
+        if reason == 'malformed':
+            self.damaged = True
 
 
 class BagRun:
@@ -54,6 +81,8 @@ class BagRun:
         """Log time of the next publish_rate tick."""
         self.record = (report.RunRecord(config.contact_frames, config.slip_threshold)
                        if options.report or options.csv else None)
+        self.events = RunEvents(self.record, config.contact_model.rows)
+        self.processor.add_listener(self.events)
 
     @classmethod
     def prepare(cls, options: argparse.Namespace) -> 'BagRun':
@@ -83,7 +112,7 @@ class BagRun:
         for topic, frame in self.wrenches.items():
             handlers[topic] = self._wrench_handler(frame)
         copies = {} if not self.options.no_copy_inputs else None
-        rejected, write, at = self.processor.health.rejected, self.sink.write, self.sink.at
+        events, write, at = self.events, self.sink.write, self.sink.at
         tick = self._tick_rate if self.processor.config.publish_rate > 0 else None
         progress = self._progress()
         try:
@@ -97,9 +126,8 @@ class BagRun:
                         connection = copies[record.topic] = self.sink.connection(
                             record.topic, record.msgtype)
                     write(connection, record.log_ns, record.data)
-                malformed = rejected.get('malformed', 0)
                 handlers[record.topic](record)
-                if rejected.get('malformed', 0) > malformed:
+                if events.damaged:
                     raise BagDamage(f'{record.topic} at log time {record.log_ns}',
                                     'a message that is not whole CDR of its type')
                 if progress is not None:
@@ -112,10 +140,7 @@ class BagRun:
         return None
 
     def _joint_state(self, record: Record) -> None:
-        updates = self.processor.compute.total_count
         self.processor.on_joint_state(record.data, record.log_ns)
-        if self.record is not None and self.processor.compute.total_count > updates:
-            self._keep(record.log_ns)
 
     def _odometry(self, record: Record) -> None:
         self.processor.on_odometry(record.data, record.log_ns)
@@ -132,9 +157,10 @@ class BagRun:
         except Exception as error:  # noqa: B902 - rclpy raises several types for bad bytes
             raise BagDamage(f'{record.topic} at log time {record.log_ns}', str(error)) from None
         self.processor.on_description(xml)
-        if self.processor.model is not None and self.processor.encoder is None:
+        snapshot = self.processor.snapshot()
+        if snapshot.model is not None and snapshot.model_problem:
             raise Refused(f'the robot_description at log time {record.log_ns} does not fit the '
-                          f'parameters: {self.processor.model_problem}')
+                          f'parameters: {snapshot.model_problem}')
 
     def _tick_rate(self, log_ns: int) -> None:
         """Rate gating in log time: every 1 / publish_rate s since the first record."""
@@ -148,12 +174,6 @@ class BagRun:
             self.sink.at(self._next_tick)
             self.processor.on_rate_tick()
             self._next_tick += period
-
-    def _keep(self, log_ns: int) -> None:
-        encoder = self.processor.encoder
-        if encoder is not None and encoder.has_residual:
-            self.record.add(log_ns, encoder.residual.values, encoder.com_values,
-                            encoder.com_velocity_values, encoder.contacts.states)
 
     def _progress(self):
         total, seconds = self.bag.message_count({*self.topics.values(), *self.wrenches})

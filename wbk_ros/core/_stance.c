@@ -334,9 +334,9 @@ release_stacked:
     return PyBool_FromLong(status == 0);
 }
 
-/* fast_contacts(residual, rows, threshold_squared) -> int: bit i set where contact i's rows of
+/* contacts_above_speed(residual, rows, threshold_squared) -> int: bit i set where contact i's rows of
  * the stacked residual have a squared norm above the threshold. */
-static PyObject *fast_contacts(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *contacts_above_speed(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
 {
     Py_buffer residual;
     Py_ssize_t rows, count;
@@ -346,7 +346,7 @@ static PyObject *fast_contacts(PyObject *module, PyObject *const *args, Py_ssize
     (void)module;
     if (nargs != 3) {
         PyErr_SetString(PyExc_TypeError,
-                        "fast_contacts(residual, rows, threshold_squared) takes 3 arguments");
+                        "contacts_above_speed(residual, rows, threshold_squared) takes 3 arguments");
         return NULL;
     }
     rows = PyLong_AsSsize_t(args[1]);
@@ -360,7 +360,7 @@ static PyObject *fast_contacts(PyObject *module, PyObject *const *args, Py_ssize
     count = rows > 0 ? doubles(&residual) / rows : 0;
     if (rows <= 0 || doubles(&residual) % rows != 0 || count > 64) {
         PyBuffer_Release(&residual);
-        PyErr_SetString(PyExc_ValueError, "fast_contacts: rows > 0 dividing the residual, "
+        PyErr_SetString(PyExc_ValueError, "contacts_above_speed: rows > 0 dividing the residual, "
                                           "at most 64 contacts");
         return NULL;
     }
@@ -379,8 +379,8 @@ static PyObject *fast_contacts(PyObject *module, PyObject *const *args, Py_ssize
 }
 
 static PyMethodDef methods[] = {
-    {"fast_contacts", (PyCFunction)(void (*)(void))fast_contacts, METH_FASTCALL,
-     "fast_contacts(residual, rows, threshold_squared) -> int: bit i set where contact i's\n"
+    {"contacts_above_speed", (PyCFunction)(void (*)(void))contacts_above_speed, METH_FASTCALL,
+     "contacts_above_speed(residual, rows, threshold_squared) -> int: bit i set where contact i's\n"
      "rows of the stacked residual have a squared norm above threshold_squared."},
     {"forces", (PyCFunction)(void (*)(void))forces, METH_FASTCALL,
      "forces(stacked, effects, efforts, rows, out, normal) -> bool: solve (A A^T) f =\n"

@@ -33,7 +33,7 @@ IDENTITY = {3: np.eye(3), 6: np.eye(6)}
 UNMEASURED = np.eye(3) * UNMEASURED_VARIANCE
 
 
-def fast_contacts(residual: np.ndarray, rows: int, threshold_squared: float) -> int:
+def contacts_above_speed(residual: np.ndarray, rows: int, threshold_squared: float) -> int:
     """
     Return a bit mask: bit i set where contact i's residual rows exceed the threshold's square.
 
@@ -41,7 +41,7 @@ def fast_contacts(residual: np.ndarray, rows: int, threshold_squared: float) -> 
     Python floats otherwise.
     """
     if _stance is not None:
-        return _stance.fast_contacts(residual, rows, threshold_squared)
+        return _stance.contacts_above_speed(residual, rows, threshold_squared)
     values = residual.tolist()
     return sum(1 << i for i in range(len(values) // rows)
                if math.fsum(x * x for x in values[i * rows:(i + 1) * rows]) > threshold_squared)

@@ -19,7 +19,6 @@ from wbk_ros.core import Kinematics, WholeBodyKinematics
 from wbk_ros.pipeline import outputs
 from wbk_ros.pipeline.outputs import Sink
 from wbk_ros.wire import conversions
-from wbk_ros.wire.cdr import STAMP_BYTES
 from wbk_ros.wire.templates import FramedMessage, SerializedMessage
 
 
@@ -66,16 +65,16 @@ class ControllerOutputs:
                                     conversions.fill_array, shape)
         return message, self._open(sink, output)
 
-    def send(self, k: Kinematics, stamp_bytes: bytes, world_frame: str) -> None:
-        """Write and send this update's outputs, stamped with `stamp_bytes` (CDR Time)."""
+    def send(self, k: Kinematics, stamp: tuple, world_frame: str) -> None:
+        """Write and send this update's outputs, stamped (sec, nanosec)."""
         if world_frame != self._world_frame:
-            self._framed_poses = [pose.framed(world_frame) for pose in self._poses]
-            self._framed_twists = [twist.framed(frame or world_frame) for frame, twist in
+            self._framed_poses = [pose.frame(world_frame) for pose in self._poses]
+            self._framed_twists = [twist.frame(frame or world_frame) for frame, twist in
                                    zip(self._twist_frames, self._twists)]
-            self._framed_angular = self._angular.framed(world_frame)
+            self._framed_angular = self._angular.frame(world_frame)
             self._world_frame = world_frame
         if self._send_poses:
-            self._send_tasks(k, stamp_bytes)
+            self._send_tasks(k, stamp)
         if self.jacobian is not None:
             message, send = self.jacobian
             message.values[:] = k.task_jacobian()
@@ -88,22 +87,22 @@ class ControllerOutputs:
             self._send_array(self.task_drift, k.task_drift())
         if self._send_angular is not None:
             angular = self._framed_angular
-            angular.buffer[STAMP_BYTES] = stamp_bytes
+            angular.stamp(*stamp)
             angular.values[:] = k.centroidal_momentum()[3:]
             self._send_angular(angular.buffer)
         if self.momentum_matrix is not None:
             self._send_array(self.momentum_matrix, k.centroidal_momentum_matrix())
 
-    def _send_tasks(self, k: Kinematics, stamp_bytes: bytes) -> None:
+    def _send_tasks(self, k: Kinematics, stamp: tuple) -> None:
         for message, send, pose in zip(self._framed_poses, self._send_poses, k.task_poses()):
-            message.buffer[STAMP_BYTES] = stamp_bytes
+            message.stamp(*stamp)
             message.values[:] = pose
             send(message.buffer)
         if not k.has_velocity:
             return
         for message, send, twist in zip(self._framed_twists, self._send_twists,
                                         k.task_velocities()):
-            message.buffer[STAMP_BYTES] = stamp_bytes
+            message.stamp(*stamp)
             message.values[:] = twist
             send(message.buffer)
 

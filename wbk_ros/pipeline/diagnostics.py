@@ -13,10 +13,10 @@ from typing import Optional
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
-from wbk_ros.core import ContactDetection, StaleKinematicsError
+from wbk_ros.core import ContactDetection
 from wbk_ros.core.contacts import IN_CONTACT, STATE_NAMES
-from wbk_ros.pipeline.markers import support_of
 from wbk_ros.pipeline.processor import InputProcessor
+from wbk_ros.pipeline.snapshot import ProcessorSnapshot
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
 RATE_SHORTFALL = 0.95
@@ -45,11 +45,12 @@ class HealthSnapshot:
 
 def take_snapshot(processor: InputProcessor, period_s: float,
                   now_ns: Optional[int] = None) -> HealthSnapshot:
-    """Read the processor's health; the period's rates and timings start anew."""
+    """Read the processor's snapshot; the period's rates and timings start anew."""
     now_ns = time.monotonic_ns() if now_ns is None else now_ns
-    model = processor.model
-    return HealthSnapshot(_model(processor), _inputs(processor, period_s, now_ns),
-                          _contacts(processor), _compute(processor), model.name if model else '')
+    snapshot = processor.snapshot()
+    model = snapshot.model
+    return HealthSnapshot(_model(snapshot), _inputs(snapshot, period_s, now_ns),
+                          _contacts(snapshot), _compute(snapshot), model.name if model else '')
 
 
 def diagnostics_message(snapshot: HealthSnapshot, node_name: str, stamp) -> DiagnosticArray:
@@ -66,23 +67,23 @@ def diagnostics_message(snapshot: HealthSnapshot, node_name: str, stamp) -> Diag
     return msg
 
 
-def _model(processor: InputProcessor) -> Status:
-    model, encoder = processor.model, processor.encoder
+def _model(snapshot: ProcessorSnapshot) -> Status:
+    model = snapshot.model
     if model is None:
-        return Status(WARN, 'awaiting ' + processor.model_problem, {})
+        return Status(WARN, 'awaiting ' + snapshot.model_problem, {})
     values = {'name': model.name, 'nq': model.nq, 'nv': model.nv,
               'links': len(model.link_names), 'movable joints': len(model.joint_names),
               'mimic joints': f'{len(model.mimic_joint_names)} '
                               f'({"driven here" if model.coupling else "by Pinocchio"})',
-              'published links': len(encoder.kinematics.link_names) if encoder else 0,
-              'descriptions refused': processor.health.events['description_rejected']}
-    if encoder is None:
-        return Status(ERROR, processor.model_problem, values)
+              'published links': snapshot.published_links,
+              'descriptions refused': snapshot.health.events['description_rejected']}
+    if snapshot.model_problem:
+        return Status(ERROR, snapshot.model_problem, values)
     return Status(OK, f'model "{model.name}" loaded', values)
 
 
-def _inputs(processor: InputProcessor, period_s: float, now_ns: int) -> Status:
-    health, config = processor.health, processor.config
+def _inputs(snapshot: ProcessorSnapshot, period_s: float, now_ns: int) -> Status:
+    health, config = snapshot.health, snapshot.config
     taken, sent = health.joint_states.take_rates(period_s)
     odom_rate, _ = health.odometry.take_rates(period_s)
     wrench_rate, _ = health.wrenches.take_rates(period_s)
@@ -100,9 +101,9 @@ def _inputs(processor: InputProcessor, period_s: float, now_ns: int) -> Status:
                    for reason, count in sorted(health.rejected.items())})
     values.update({f'event: {event}': count for event, count in sorted(health.events.items())
                    if event != 'description_rejected'})
-    awaited = _awaited(processor)
+    awaited = snapshot.awaiting
     values['awaiting'] = '; '.join(awaited)
-    pairing = processor.odometry_age_s()
+    pairing = snapshot.odometry_age_s
     if pairing is not None:
         values['odom age vs joint state [s]'] = f'{pairing:.3f}'
     if awaited:
@@ -119,69 +120,43 @@ def _inputs(processor: InputProcessor, period_s: float, now_ns: int) -> Status:
     return Status(OK, 'inputs flowing', values)
 
 
-def _awaited(processor: InputProcessor) -> list:
-    state = processor.state
-    if state is None:
-        return ['robot_description' if processor.model is None
-                else 'parameters that fit the model']
-    awaited = []
-    missing = state.missing_joints
-    if missing and processor.config.require_all_joints:
-        awaited.append(f'joint_states for {len(missing)} joints: {" ".join(missing)}')
-    if not state.base_known:
-        awaited.append('odom')
-    return awaited
-
-
-def _contacts(processor: InputProcessor) -> Status:
-    config, encoder = processor.config, processor.encoder
-    if encoder is None or not config.contact_frames:
+def _contacts(snapshot: ProcessorSnapshot) -> Status:
+    contacts, config = snapshot.contacts, snapshot.config
+    if contacts is None:
         return Status(OK, 'no contact frames', {})
-    contacts = encoder.contacts
-    values = {'detection': contacts.detection.value, 'slips since start': contacts.slips}
+    values = {'detection': contacts.detection, 'slips since start': contacts.slips}
     if contacts.measures_forces:
-        values.update({'contact_force_on [N]': f'{contacts.trigger.force_on:.1f}',
-                       'contact_force_off [N]': f'{contacts.trigger.force_off:.1f}',
+        values.update({'contact_force_on [N]': f'{contacts.force_on:.1f}',
+                       'contact_force_off [N]': f'{contacts.force_off:.1f}',
                        'stale wrenches': contacts.stale_count})
-    for frame, state, force in zip(config.contact_frames, contacts.states,
-                                   contacts.normal_forces):
-        values[f'{frame} state'] = STATE_NAMES[int(state)]
+    for i, (frame, state) in enumerate(zip(contacts.frames, contacts.states)):
+        values[f'{frame} state'] = STATE_NAMES[state]
         if contacts.measures_forces:
-            values[f'{frame} normal force [N]'] = f'{force:.1f}'
-    _add_margin(values, processor.last_kinematics, contacts.states.tolist())
-    norms = encoder.residual_norms
+            values[f'{frame} normal force [N]'] = f'{contacts.normal_forces[i]:.1f}'
+    margin = contacts.support_margin
+    if margin is not None:
+        values['CoM to support polygon edge [m]'] = (
+            margin if isinstance(margin, str) else f'{margin:.3f}')
+    norms = contacts.residual_norms
     if norms is None:
-        lacking = processor.state.joints_without_velocity
+        lacking = snapshot.joints_without_velocity
         reason = (f'no velocity for {len(lacking)} joints: {" ".join(lacking)}' if lacking
                   else 'no base twist')
-        values['frames'] = ' '.join(config.contact_frames)
+        values['frames'] = ' '.join(contacts.frames)
         return Status(OK, f'residuals not published: {reason}', values)
     values.update({f'{frame} |J_c v| [m/s]': f'{norm:.3g}'
-                   for frame, norm in zip(config.contact_frames, norms)})
-    slipping = [frame for frame, norm, state in zip(config.contact_frames, norms, contacts.states)
+                   for frame, norm in zip(contacts.frames, norms)})
+    slipping = [frame for frame, norm, state in zip(contacts.frames, norms, contacts.states)
                 if norm > config.slip_threshold and state == IN_CONTACT]
     if slipping:
         return Status(WARN, 'in contact and above slip_threshold: ' + ' '.join(slipping),
                       values)
     standing = sum(1 for state in contacts.states if state == IN_CONTACT)
-    return Status(OK, f'{standing} of {len(config.contact_frames)} in contact, none slips',
-                  values)
+    return Status(OK, f'{standing} of {len(contacts.frames)} in contact, none slips', values)
 
 
-def _add_margin(values: dict, k, states: list) -> None:
-    """Add the CoM's signed distance to the support polygon's edge at the last update."""
-    if k is None:
-        return
-    try:
-        margin = support_of(k.contact_positions(), states).margin(k.com()[:2])
-    except StaleKinematicsError:
-        return
-    values['CoM to support polygon edge [m]'] = (
-        'no contact in contact' if margin is None else f'{margin:.3f}')
-
-
-def _compute(processor: InputProcessor) -> Status:
-    compute = processor.compute
+def _compute(snapshot: ProcessorSnapshot) -> Status:
+    compute = snapshot.compute
     mean, worst = compute.take()
     return Status(OK, f'mean {mean * 1e6:.0f} us per update', {
         'mean [us]': f'{mean * 1e6:.1f}', 'max [us]': f'{worst * 1e6:.1f}',

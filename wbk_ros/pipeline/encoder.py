@@ -1,6 +1,6 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The output messages of one kinematics set-up, kept as CDR bytes and patched every update."""
+"""The output messages of one configuration, kept as CDR bytes: each result copied into them."""
 
 from typing import Optional
 
@@ -10,36 +10,34 @@ from geometry_msgs.msg import (
     TwistWithCovarianceStamped,
     Vector3Stamped,
 )
-import numpy as np
 import pinocchio as pin
 from rclpy.serialization import serialize_message
 from std_msgs.msg import UInt8MultiArray
 
-from wbk_ros.core import Kinematics, WholeBodyKinematics
 from wbk_ros.pipeline import outputs
 from wbk_ros.pipeline.config import Config
-from wbk_ros.pipeline.contacts import ContactTracker
 from wbk_ros.pipeline.controller_outputs import ControllerOutputs
+from wbk_ros.pipeline.estimator import Estimator
 from wbk_ros.pipeline.markers import MarkerOutput
 from wbk_ros.pipeline.outputs import Sink
+from wbk_ros.pipeline.result import UpdateResult
 from wbk_ros.wire import conversions
-from wbk_ros.wire.cdr import STAMP, STAMP_BYTES
 from wbk_ros.wire.templates import FramedMessage, SerializedMessage
 
 
 class OutputEncoder:
     """
-    Turns each update's Kinematics into the output messages and sends them.
+    Copies each UpdateResult into the output messages and sends them.
 
-    Lives as long as its kinematics (links, contacts, contact model, reference frame) and the
-    Jacobian choice; the world frame may change under it (the stamped outputs are laid out again).
+    Lives as long as its estimator's configuration; the world frame may change under it (the
+    stamped outputs are laid out again).
     """
 
-    def __init__(self, kinematics: WholeBodyKinematics, sink: Sink, config: Config,
-                 contacts: ContactTracker):
-        self.kinematics = kinematics
+    def __init__(self, estimator: Estimator, sink: Sink, config: Config):
+        kinematics = estimator.kinematics
         self.with_jacobian = with_jacobian = config.publish_jacobians
-        self.contacts = contacts
+        self.measures_forces = estimator.stance.measures_forces
+        self.with_leg_odometry = estimator.contacts.with_leg_odometry
         self._sink = sink
         links, contacts = len(kinematics.link_names), len(kinematics.contact_frames)
         rows, nv = kinematics.contact_rows, kinematics.model.nv
@@ -79,66 +77,46 @@ class OutputEncoder:
                                                 config.publish_drift, config.publish_momentum)
             self.optional_outputs += self.controller.opened
         if config.markers_rate > 0:
-            self.markers = MarkerOutput(sink, config.markers_rate, self.contacts, kinematics)
+            self.markers = MarkerOutput(sink, config.markers_rate, kinematics)
             self.optional_outputs.append(outputs.MARKERS)
         self._residual_values = self.residual.values.reshape(-1)
         self._world_frame: Optional[str] = None
         """The frame the stamped outputs are laid out for; set by the first update."""
-        self.has_residual = False
-        """The last update had velocities, so `residual` holds its J_c v."""
         send[outputs.LINK_NAMES](
             serialize_message(conversions.link_names_message(kinematics.link_names)))
-        measured = self.contacts.measures_forces
-        self.contacts.keep_in(self.states.values, self.forces.values if measured else None)
-        if not measured:
+        self.states.values[:] = estimator.stance.states
+        if not self.measures_forces:
             self._send_states(self.states.buffer)
 
     def _contact_outputs(self, sink: Sink, contacts: int) -> list:
-        """Open the normal-force and leg-odometry outputs where the tracker computes them."""
+        """Open the normal-force and leg-odometry outputs where the estimator computes them."""
         opened = []
-        if self.contacts.measures_forces:
+        if self.measures_forces:
             self.forces = SerializedMessage(
                 conversions.labelled_array(('contact',), (contacts,)), conversions.fill_array,
                 (contacts,))
             self._send_forces = sink.add(outputs.CONTACT_NORMAL_FORCES)
             opened.append(outputs.CONTACT_NORMAL_FORCES)
-        if self.contacts.with_leg_odometry:
+        if self.with_leg_odometry:
             self.leg_odometry = FramedMessage(TwistWithCovarianceStamped,
                                               conversions.fill_twist_with_covariance, (42,))
-            self._leg_message = None
-            """The message (of one base frame) whose numbers the tracker writes into."""
-            self._send_leg_odometry = sink.add(outputs.LEG_ODOMETRY)
+            self._send_leg = sink.add(outputs.LEG_ODOMETRY)
             opened.append(outputs.LEG_ODOMETRY)
         return opened
 
-    @property
-    def residual_norms(self) -> Optional[np.ndarray]:
-        """Per-contact norm of J_c v at the last update; None when it had no velocities."""
-        return np.linalg.norm(self.residual.values, axis=1) if self.has_residual else None
+    def send(self, result: UpdateResult, world_frame: str, base_frame: str) -> None:
+        """Copy `result` into the outputs and send them (leg odometry in `base_frame`)."""
+        if result.with_base:
+            self._send_update(result, world_frame)
+        if self.with_leg_odometry:
+            self._send_leg_odometry(result, base_frame)
 
-    @property
-    def com_values(self) -> np.ndarray:
-        """Return the CoM position of the last update, as sent."""
-        return self._framed_com.values
-
-    @property
-    def com_velocity_values(self) -> np.ndarray:
-        """Return the CoM velocity of the last update with velocities, as sent."""
-        return self._framed_com_velocity.values
-
-    def send_update(self, k: Kinematics, stamp: tuple, world_frame: str,
-                    receipt_ns: int = 0) -> None:
-        """
-        Write the outputs of `k`, stamped (sec, nanosec) in `world_frame`, and send them.
-
-        `receipt_ns` (steady clock, or log time) is when the joint state came: the markers'
-        rate counts in it.
-        """
+    def _send_update(self, result: UpdateResult, world_frame: str) -> None:
         if world_frame != self._world_frame:
             self._frame_outputs(world_frame)
-        stamp_bytes = STAMP.pack(*stamp)
-        for buffer in self._stamped:
-            buffer[STAMP_BYTES] = stamp_bytes
+        k, (sec, nanosec) = result.kinematics, result.stamp
+        for message in self._stamped:
+            message.stamp(sec, nanosec)
         poses, com = self._framed_poses, self._framed_com
         k.write_link_poses(poses.values)
         self._send_poses(poses.buffer)
@@ -147,29 +125,30 @@ class OutputEncoder:
         if self.with_jacobian:
             self.jacobian.values[:] = k.contact_jacobian()
             self._send_jacobian(self.jacobian.buffer)
-        self.has_residual = k.has_velocity
         if k.has_velocity:
             self._send_velocities(k)
-        if self.contacts.measures_forces:
+        if self.measures_forces:
+            self.states.values[:] = result.contact_states
             self._send_states(self.states.buffer)
+            self.forces.values[:] = result.normal_forces
             self._send_forces(self.forces.buffer)
         if self.controller is not None:
-            self.controller.send(k, stamp_bytes, world_frame)
-        if self.markers is not None and self.markers.due(receipt_ns):
-            self.markers.send(k, stamp, world_frame, receipt_ns)
+            self.controller.send(k, result.stamp, world_frame)
+        if self.markers is not None and self.markers.due(result.received_ns):
+            self.markers.send(result, world_frame)
 
-    def send_leg_odometry(self, stamp: tuple, base_frame: str) -> None:
-        """Send the tracker's leg odometry, if it has one, stamped (sec, nanosec)."""
-        if self.contacts.leg is None:
+    def _send_leg_odometry(self, result: UpdateResult, base_frame: str) -> None:
+        """Send the result's leg odometry, if it has one."""
+        leg = result.leg_odometry
+        if leg is None:
             return
-        message = self.leg_odometry.framed(base_frame)
-        if message is not self._leg_message:
-            self._leg_message = message
-            self.contacts.keep_leg_in(message.values)
-        message.buffer[STAMP_BYTES] = STAMP.pack(*stamp)
-        self._send_leg_odometry(message.buffer)
+        message = self.leg_odometry.frame(base_frame)
+        message.values[:6] = leg.twist
+        message.values[6:] = leg.covariance.reshape(-1)
+        message.stamp(*result.stamp)
+        self._send_leg(message.buffer)
 
-    def _send_velocities(self, k: Kinematics) -> None:
+    def _send_velocities(self, k) -> None:
         velocity = self._framed_com_velocity
         velocity.values[:] = k.com_velocity()
         self._send_com_velocity(velocity.buffer)
@@ -182,15 +161,14 @@ class OutputEncoder:
 
     def _frame_outputs(self, world_frame: str) -> None:
         """Lay out the stamped outputs for a new world frame (contact twists in LOCAL excepted)."""
-        self._framed_poses = self.poses.framed(world_frame)
-        self._framed_com = self.com.framed(world_frame)
-        self._framed_com_velocity = self.com_velocity.framed(world_frame)
-        self._framed_twists = [message.framed(frame or world_frame)
+        self._framed_poses = self.poses.frame(world_frame)
+        self._framed_com = self.com.frame(world_frame)
+        self._framed_com_velocity = self.com_velocity.frame(world_frame)
+        self._framed_twists = [message.frame(frame or world_frame)
                                for frame, message in zip(self.twist_frames, self.twists)]
-        self._stamped = [message.buffer for message in (
-            self._framed_poses, self._framed_com, self._framed_com_velocity,
-            *self._framed_twists)]
-        """The buffers whose header stamp every update rewrites."""
+        self._stamped = [self._framed_poses, self._framed_com, self._framed_com_velocity,
+                         *self._framed_twists]
+        """The messages whose header stamp every update rewrites."""
         self._world_frame = world_frame
 
     @property

@@ -18,10 +18,11 @@ import numpy as np
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker
 
-from wbk_ros.core import Kinematics
+from wbk_ros.core import WholeBodyKinematics
 from wbk_ros.core.contacts import IN_CONTACT
 from wbk_ros.core.support import signed_distance, support_polygon
 from wbk_ros.pipeline import outputs
+from wbk_ros.pipeline.result import UpdateResult
 from wbk_ros.wire.marker_template import MarkerArrayTemplate, MarkerSpec
 
 ARROW_SECONDS = 0.25
@@ -69,10 +70,9 @@ class MarkerOutput:
     into it, and the first send of a set-up sends a copy that starts with DELETEALL.
     """
 
-    def __init__(self, sink, rate: float, contacts, kinematics):
+    def __init__(self, sink, rate: float, kinematics: WholeBodyKinematics):
         self._send = sink.add(outputs.MARKERS)
         self._period_ns = int(round(1e9 / rate))
-        self._contacts = contacts
         count, tasks = len(kinematics.contact_frames), len(kinematics.task_frames)
         self._specs = [
             MarkerSpec('com', 0, Marker.SPHERE, (0.06, 0.06, 0.06), COM_COLOR),
@@ -93,14 +93,14 @@ class MarkerOutput:
         last = self._last_ns
         return last is None or receipt_ns - last >= self._period_ns or receipt_ns < last
 
-    def send(self, k: Kinematics, stamp: tuple, world_frame: str, receipt_ns: int) -> None:
-        """Write the markers of `k` into the template and send it."""
+    def send(self, result: UpdateResult, world_frame: str) -> None:
+        """Write the markers of an update into the template and send it."""
         template = self._template(world_frame, self._first)
-        self._fill(template.slots, k)
-        template.stamp(*stamp)
+        self._fill(template.slots, result)
+        template.stamp(*result.stamp)
         self._send(template.buffer)
         self._first = False
-        self._last_ns = receipt_ns
+        self._last_ns = result.received_ns
 
     def _template(self, world_frame: str, delete_all_first: bool) -> MarkerArrayTemplate:
         key = (world_frame, delete_all_first)
@@ -110,9 +110,8 @@ class MarkerOutput:
                 world_frame, self._specs, delete_all_first)
         return template
 
-    def _fill(self, slots: list, k: Kinematics) -> None:
-        contacts = self._contacts
-        states, slipping = contacts.states.tolist(), contacts.slipping
+    def _fill(self, slots: list, result: UpdateResult) -> None:
+        k, states, slipping = result.kinematics, result.contact_states, result.slipping
         positions = k.contact_positions()
         com, polygon = k.com(), slots[2]
         support = support_of(positions, states)

@@ -13,21 +13,27 @@ import functools
 import time
 from typing import Callable, Optional, Protocol
 
+import numpy as np
+
 from wbk_ros.core import (
-    ContactDetection,
     FrameError,
     ModelError,
     NoKnownJointsError,
     RobotModel,
     RobotState,
+    StaleKinematicsError,
     StateError,
-    WholeBodyKinematics,
 )
 from wbk_ros.pipeline.config import Config
-from wbk_ros.pipeline.contacts import ContactTracker
 from wbk_ros.pipeline.encoder import OutputEncoder
+from wbk_ros.pipeline.estimator import Estimator
+from wbk_ros.pipeline.events import ProcessorListener
 from wbk_ros.pipeline.health import DurationStats, InputHealth
+from wbk_ros.pipeline.markers import support_of
 from wbk_ros.pipeline.outputs import Sink
+from wbk_ros.pipeline.result import UpdateResult
+from wbk_ros.pipeline.snapshot import ContactsSnapshot, ProcessorSnapshot
+from wbk_ros.pipeline.stance import WrenchStance
 from wbk_ros.wire.inputs import JointStateReader, OdometryReader
 
 LOG_THROTTLE = 1.0
@@ -72,11 +78,14 @@ def guarded(method: Callable) -> Callable:
 
 class InputProcessor:
     """
-    Holds model, state, kinematics and outputs, each with what invalidates it.
+    Holds model, state, estimator and encoder, each with what invalidates it.
 
     The model lives until a new description; the state (joint values, base) with the model, its
-    base until `base_frame` changes; kinematics and encoder until a kinematics parameter changes.
+    base until `base_frame` changes; estimator and encoder until a kinematics parameter changes.
     The world frame is derived on use, so it follows its parameter at once.
+
+    Data flows one way: bytes in, the held state, `Estimator.update` -> an UpdateResult, which
+    the encoder copies into messages and every listener receives.
     """
 
     def __init__(self, config: Config, sink: Sink, clock_ns: Callable[[], int], log: Log):
@@ -91,21 +100,30 @@ class InputProcessor:
         self.model_problem = 'robot_description'
         """Why nothing is published ('' once model and parameters fit)."""
         self.state: Optional[RobotState] = None
+        self.estimator: Optional[Estimator] = None
         self.encoder: Optional[OutputEncoder] = None
         self.joint_reader = JointStateReader()
+        self.listeners: tuple = ()
+        """Who is told what happened (ProcessorListener); see add_listener."""
+        self._take_wrench = None
+        """The wrench strategy's take_wrench, under wrench detection."""
         self.odometry_reader = OdometryReader()
         self.odom_frame: Optional[str] = None
         self.odom_stamp_ns: Optional[int] = None
         self.last_joint_stamp_ns: Optional[int] = None
         self.receipt_ns = 0
         """Steady-clock (or log) time of the last joint state: what caps the markers' rate."""
-        self.last_kinematics = None
-        """The Kinematics of the last update, valid until the next (the report reads it)."""
+        self.last_result: Optional[UpdateResult] = None
+        """The last update with the base known."""
         self.pending: Optional[tuple] = None
         """Stamp (sec, nanosec) of the joint state the next rate tick publishes."""
         self._streams: dict = {}
         self._last_stream: tuple = (None, None)
         """(names, stream) of the last joint state: a reader hands the same tuple again."""
+
+    def add_listener(self, listener: ProcessorListener) -> None:
+        """Tell `listener` of every event from now on."""
+        self.listeners = (*self.listeners, listener)
 
     @property
     def world_frame(self) -> str:
@@ -126,7 +144,8 @@ class InputProcessor:
         """Take a new model: new state and outputs; FrameError if the parameters do not fit."""
         if self.encoder is not None:
             self.encoder.retire()
-        self.model, self.state, self.encoder = model, None, None
+        self.model, self.state, self.estimator, self.encoder = model, None, None, None
+        self._take_wrench = None
         self.last_joint_stamp_ns = self.odom_stamp_ns = None
         self.pending = None
         self._streams, self._last_stream = {}, (None, None)
@@ -138,8 +157,10 @@ class InputProcessor:
         self.state = RobotState(model, self.config.base_frame or None)
         self._build_outputs()
         self.log.info(f'model "{model.name}": nq={model.nq} nv={model.nv} '
-                      f'{len(self.encoder.kinematics.link_names)} links, '
+                      f'{len(self.estimator.kinematics.link_names)} links, '
                       f'contacts {list(self.config.contact_frames)}')
+        for listener in self.listeners:
+            listener.on_model(model)
 
     def reconfigure(self, config: Config, changed: set) -> None:
         """Apply new parameters, rebuilding only what the changed ones invalidate."""
@@ -160,15 +181,15 @@ class InputProcessor:
 
     def _build_outputs(self) -> None:
         config, old = self.config, self.encoder
-        kinematics = WholeBodyKinematics(
-            self.model, config.links or None, config.contact_frames, config.contact_model,
-            config.reference_frame, config.task_frames,
-            config.publish_drift or config.publish_momentum)
-        contacts = ContactTracker(self.model, config, config.publish_leg_odometry)
-        self.encoder = OutputEncoder(kinematics, self.sink, config, contacts)
-        self.joint_reader.with_efforts = contacts.detection is ContactDetection.EFFORT
+        self.estimator = estimator = Estimator(self.model, config)
+        self.encoder = OutputEncoder(estimator, self.sink, config)
+        stance = estimator.stance
+        if stance.reads_efforts != self.joint_reader.with_efforts:
+            self.joint_reader = JointStateReader(with_efforts=stance.reads_efforts)
+        self._take_wrench = stance.take_wrench if isinstance(stance, WrenchStance) else None
         if old is not None:
             old.retire(keep=self.encoder.own_outputs)
+        self.last_result = None
         self.model_problem = ''
 
     @guarded
@@ -213,6 +234,8 @@ class InputProcessor:
             stamp_ns = self.clock_ns()
         self.odom_stamp_ns = stamp_ns
         self.odom_frame = msg.frame_id or None
+        for listener in self.listeners:
+            listener.on_base(stamp_ns)
 
     @guarded
     def on_joint_state(self, data: bytes, receipt_ns: Optional[int] = None,
@@ -252,6 +275,8 @@ class InputProcessor:
             stamp = divmod(stamp_ns, 1_000_000_000)
         self._check_stream(msg.names, stamp_ns, sequence)
         self.last_joint_stamp_ns = stamp_ns
+        for listener in self.listeners:
+            listener.on_joints(stamp_ns)
         if self.config.publish_rate > 0:
             self.pending = stamp
         elif self.ready:
@@ -263,11 +288,11 @@ class InputProcessor:
     def on_wrench(self, frame: str, data: bytes, receipt_ns: Optional[int] = None) -> None:
         """Take a serialized geometry_msgs/WrenchStamped measured at contact `frame`."""
         self.health.wrenches.tick(time.monotonic_ns() if receipt_ns is None else receipt_ns)
-        encoder = self.encoder
-        if encoder is None or encoder.contacts.detection is not ContactDetection.WRENCH:
+        take_wrench = self._take_wrench
+        if take_wrench is None:
             return
         try:
-            encoder.contacts.take_wrench(frame, data, self.clock_ns)
+            take_wrench(frame, data, self.clock_ns)
         except FrameError as error:
             self._reject('wrench_unknown_frame', f'wrench of contact "{frame}" refused: {error}')
         except StateError as error:
@@ -280,9 +305,8 @@ class InputProcessor:
 
         Only under fixed detection, which needs no base orientation to find the vertical.
         """
-        state, encoder = self.state, self.encoder
-        return (encoder is not None and encoder.contacts.with_leg_odometry
-                and encoder.contacts.detection is ContactDetection.FIXED
+        state, estimator = self.state, self.estimator
+        return (estimator is not None and estimator.legs_without_base
                 and not state.base_known and state.joint_velocities_complete
                 and (state.joints_complete or not self.config.require_all_joints))
 
@@ -308,18 +332,20 @@ class InputProcessor:
                 self.health.joint_states.lost(sequence - stream.sequence - 1)
         stream.sequence = sequence
         if stamp_ns < stream.stamp_ns:
-            self._time_jumped_back()
+            self._time_jumped_back(stamp_ns)
         stream.stamp_ns = stamp_ns
 
-    def _time_jumped_back(self) -> None:
+    def _time_jumped_back(self, stamp_ns: int) -> None:
         self.health.events['time_jump_back'] += 1
         self.log.warning('joint state stamp went backwards; waiting for new odometry',
                          throttle_duration_sec=LOG_THROTTLE)
         if self.config.floating_base:
             self.state.forget_base()
             self.odom_stamp_ns = None
-        if self.encoder is not None:
-            self.encoder.contacts.forget()
+        if self.estimator is not None:
+            self.estimator.forget()
+        for listener in self.listeners:
+            listener.on_time_jump(stamp_ns)
 
     @guarded
     def on_rate_tick(self) -> None:
@@ -337,22 +363,21 @@ class InputProcessor:
     def _publish(self, stamp: tuple) -> None:
         """Send the outputs of the held state; the driver has set the sink's time (Sink.at)."""
         started = time.perf_counter()
-        state, encoder = self.state, self.encoder
-        k = encoder.kinematics.update(state.q, state.v if state.has_velocity else None)
-        encoder.contacts.update(k, state, stamp[0] * 1_000_000_000 + stamp[1])
-        encoder.send_update(k, stamp, self.world_frame, self.receipt_ns)
-        self.last_kinematics = k
-        if encoder.contacts.with_leg_odometry:
-            encoder.send_leg_odometry(stamp, state.base_frame)
+        state = self.state
+        self.last_result = result = self.estimator.update(state, stamp, self.receipt_ns)
+        self.encoder.send(result, self.world_frame, state.base_frame)
+        for listener in self.listeners:
+            listener.on_update(result)
         self.compute.add(time.perf_counter() - started)
 
     def _publish_leg_odometry(self, stamp: tuple) -> None:
         """Send leg odometry alone, from the joints (no base pose or twist known yet)."""
         started = time.perf_counter()
-        state, encoder = self.state, self.encoder
-        k = encoder.kinematics.update(state.q, None)
-        encoder.contacts.update_leg_odometry(k, state)
-        encoder.send_leg_odometry(stamp, state.base_frame)
+        state = self.state
+        result = self.estimator.update_legs_only(state, stamp, self.receipt_ns)
+        self.encoder.send(result, self.world_frame, state.base_frame)
+        for listener in self.listeners:
+            listener.on_update(result)
         self.compute.add(time.perf_counter() - started)
 
     def odometry_age_s(self) -> Optional[float]:
@@ -364,6 +389,54 @@ class InputProcessor:
     def _reject(self, reason: str, text: str) -> None:
         self.health.reject(reason)
         self.log.warning(text, throttle_duration_sec=LOG_THROTTLE)
+        for listener in self.listeners:
+            listener.on_rejection(reason, text)
+
+    def snapshot(self) -> ProcessorSnapshot:
+        """Return what diagnostics and reports read, taken now."""
+        state, estimator = self.state, self.estimator
+        return ProcessorSnapshot(
+            self.model, self.model_problem, self.config, self.health, self.compute,
+            len(estimator.kinematics.link_names) if estimator else 0, self._awaiting(),
+            state.joints_without_velocity if state is not None else (),
+            self.odometry_age_s(), self._contacts_snapshot())
+
+    def _awaiting(self) -> tuple:
+        state = self.state
+        if state is None:
+            return ('robot_description' if self.model is None
+                    else 'parameters that fit the model',)
+        awaited = []
+        missing = state.missing_joints
+        if missing and self.config.require_all_joints:
+            awaited.append(f'joint_states for {len(missing)} joints: {" ".join(missing)}')
+        if not state.base_known:
+            awaited.append('odom')
+        return tuple(awaited)
+
+    def _contacts_snapshot(self) -> Optional[ContactsSnapshot]:
+        estimator, config = self.estimator, self.config
+        if estimator is None or not config.contact_frames:
+            return None
+        stance, states = estimator.stance, tuple(estimator.stance.states.tolist())
+        norms = margin = None
+        result = self.last_result
+        try:
+            if result is not None:
+                k = result.kinematics
+                if k.has_velocity:
+                    norms = tuple(np.linalg.norm(
+                        k.contact_residual().reshape(len(states), -1), axis=1).tolist())
+                margin = support_of(k.contact_positions(), states).margin(k.com()[:2])
+                if margin is None:
+                    margin = 'no contact in contact'
+        except StaleKinematicsError:
+            pass
+        forces = stance.normal_forces
+        return ContactsSnapshot(
+            config.contact_frames, config.contact_detection.value, stance.measures_forces,
+            stance.force_on, stance.force_off, stance.stale_count, estimator.contacts.slips,
+            states, None if forces is None else tuple(forces.tolist()), norms, margin)
 
 
 def check_frames(model: RobotModel, config: Config) -> None:

@@ -18,15 +18,14 @@ import numpy as np
 
 from wbk_ros.wire.cdr import (
     aligned,
+    CdrReader,
     doubles,
     doubles_offset,
     ENCAPSULATION,
     FRAME_ID,
     MalformedMessageError,
     not_little_endian,
-    padding,
-    STAMP,
-    STAMP_OFFSET,
+    read_stamp,
     UINT32,
 )
 
@@ -70,48 +69,6 @@ class WrenchMessage(NamedTuple):
     frame_id: str
     force: tuple
     torque: tuple
-
-
-class _Reader:
-    """Walks CDR bytes, aligned as CDR requires (counting after the encapsulation header)."""
-
-    def __init__(self, data: bytes, position: int):
-        self.data, self.position = data, position
-
-    def align(self, size: int) -> None:
-        self.position += padding(self.position, size)
-
-    def aligned(self, size: int) -> int:
-        """Align, and return the position."""
-        self.align(size)
-        return self.position
-
-    def _take(self, size: int) -> int:
-        start = self.position
-        if start + size > len(self.data):
-            raise MalformedMessageError(f'message ends at byte {len(self.data)}, '
-                                        f'{start + size} needed')
-        self.position += size
-        return start
-
-    def uint32(self) -> int:
-        self.align(4)
-        return UINT32.unpack_from(self.data, self._take(4))[0]
-
-    def string(self) -> str:
-        size = self.uint32()
-        start = self._take(size)
-        return self.data[start:start + size - 1].decode(errors='replace') if size else ''
-
-    def skip_string(self) -> None:
-        self._take(self.uint32())
-
-    def float64s(self) -> tuple:
-        count_at = self.aligned(4)
-        count = self.uint32()
-        self.position = doubles_offset(count_at, count)
-        start = self._take(8 * count)
-        return doubles(count).unpack_from(self.data, start)
 
 
 class _Layout(NamedTuple):
@@ -181,7 +138,7 @@ class JointStateReader:
             raise MalformedMessageError(f'{len(data)} bytes cannot hold a JointState')
         if data[:2] != ENCAPSULATION:
             raise not_little_endian(data, 'JointState')
-        sec, nanosec = STAMP.unpack_from(data, STAMP_OFFSET)
+        sec, nanosec = read_stamp(data)
         layout = self._layout
         if (layout is not None and layout.matches(data)
                 and self._names_match(data, layout.names_at)):
@@ -190,7 +147,7 @@ class JointStateReader:
                                 layout.velocity_values.unpack_from(data, layout.velocities_at),
                                 layout.effort_values.unpack_from(data, layout.efforts_at)
                                 if self.with_efforts else ())
-        reader = _Reader(data, FRAME_ID)
+        reader = CdrReader(data, FRAME_ID)
         reader.skip_string()
         reader.align(4)
         names_at = reader.position
@@ -229,7 +186,7 @@ class JointStateReader:
         self._raw = raw
         return True
 
-    def _parse_names(self, reader: _Reader) -> tuple:
+    def _parse_names(self, reader: CdrReader) -> tuple:
         start, padding, names = reader.position, [], []
         for _ in range(reader.uint32()):
             before = reader.position
@@ -264,7 +221,7 @@ class _OdometryLayout(NamedTuple):
         """Find the layout of `data`, refusing bytes that end before its last field."""
         if len(data) < FRAME_ID:
             raise MalformedMessageError(f'{len(data)} bytes cannot hold an Odometry')
-        reader = _Reader(data, FRAME_ID)
+        reader = CdrReader(data, FRAME_ID)
         frame_id = reader.string()
         frame_end = reader.position
         child_at = reader.aligned(4)
@@ -299,7 +256,7 @@ class OdometryReader:
         if layout is None or not layout.matches(data):
             layout = self._layout = _OdometryLayout.of(data)
         values = POSE_AND_TWIST.unpack_from(data, layout.values_at)
-        sec, nanosec = STAMP.unpack_from(data, STAMP_OFFSET)
+        sec, nanosec = read_stamp(data)
         return OdometryMessage(sec, nanosec, *layout.names, values[:3], values[3:7],
                                values[7:10], values[10:])
 
@@ -320,7 +277,7 @@ class WrenchReader:
         if not known or data[FRAME_ID:FRAME_ID + len(known)] != known:
             if len(data) < FRAME_ID + 4:
                 raise MalformedMessageError(f'{len(data)} bytes cannot hold a WrenchStamped')
-            reader = _Reader(data, FRAME_ID)
+            reader = CdrReader(data, FRAME_ID)
             frame_id = reader.string()
             self._frame_bytes, self._frame_id = data[FRAME_ID:reader.position], frame_id
             self._values_at = reader.aligned(8)
@@ -328,5 +285,5 @@ class WrenchReader:
         if end > len(data):
             raise MalformedMessageError(f'message ends at byte {len(data)}, {end} needed')
         values = WRENCH.unpack_from(data, self._values_at)
-        sec, nanosec = STAMP.unpack_from(data, STAMP_OFFSET)
+        sec, nanosec = read_stamp(data)
         return WrenchMessage(sec, nanosec, self._frame_id, values[:3], values[3:])

@@ -11,7 +11,6 @@ against rclpy's own reading of them.
 """
 
 from dataclasses import dataclass
-import struct
 from typing import Sequence
 
 from builtin_interfaces.msg import Time
@@ -21,10 +20,7 @@ from rclpy.serialization import deserialize_message
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from wbk_ros.wire.cdr import LayoutError, STAMP
-from wbk_ros.wire.templates import CdrWriter
-
-INT32 = struct.Struct('<i')
+from wbk_ros.wire.cdr import CdrWriter, FLOAT64, INT32, LayoutError, STAMP
 
 
 @dataclass(frozen=True)
@@ -73,21 +69,18 @@ class MarkerArrayTemplate:
 
     def _write(self, writer: CdrWriter, frame_id: str, spec: MarkerSpec, action: int) -> tuple:
         """Append one Marker; return where its action, position, colour and points are."""
-        self._stamps.append(writer.int32(0))
-        writer.uint32(0)
+        self._stamps.append(writer.stamp(0, 0))
         writer.string(frame_id)
         writer.string(spec.ns)
         writer.int32(spec.marker_id)
         writer.int32(spec.kind)
         action_at = writer.int32(action)
         position_at = writer.values(7)
-        writer.data[position_at + 48:position_at + 56] = struct.pack('<d', 1.0)
-        scale_at = writer.values(3)
-        writer.data[scale_at:scale_at + 24] = struct.pack('<3d', *spec.scale)
+        FLOAT64.pack_into(writer.data, position_at + 48, 1.0)
+        writer.float64s_at(writer.values(3), spec.scale)
         color_at = writer.values(4, 4)
-        color = spec.color
-        writer.data[color_at:color_at + 16] = struct.pack('<4f', color.r, color.g, color.b,
-                                                          color.a)
+        np.frombuffer(writer.data, '<f4', 4, color_at)[:] = (
+            spec.color.r, spec.color.g, spec.color.b, spec.color.a)
         writer.int32(0)
         writer.uint32(0)
         writer.boolean(False)

@@ -11,7 +11,6 @@ once, checks them by deserializing with rclpy, and then writes new values straig
 its buffer held).
 """
 
-import struct
 from typing import Callable, Optional
 
 from geometry_msgs.msg import (
@@ -26,56 +25,10 @@ import numpy as np
 from rclpy.serialization import deserialize_message, serialize_message
 from std_msgs.msg import Float64MultiArray, UInt8MultiArray
 
-from wbk_ros.wire.cdr import CDR_LITTLE_ENDIAN, LayoutError, padding, STAMP, UINT32
+from wbk_ros.wire.cdr import CdrWriter, LayoutError, write_stamp
 
-MARKER_STAMP = (0x1A2B3C4D, 0x05060708)
-INT32 = struct.Struct('<i')
-
-
-class CdrWriter:
-    """Appends little-endian CDR primitives, aligned as CDR requires, padding with zeros."""
-
-    def __init__(self):
-        self.data = bytearray(CDR_LITTLE_ENDIAN)
-
-    def _align(self, size: int) -> None:
-        self.data += bytes(padding(len(self.data), size))
-
-    def uint32(self, value: int) -> None:
-        """Append an unsigned 32-bit integer."""
-        self._align(4)
-        self.data += UINT32.pack(value)
-
-    def int32(self, value: int) -> int:
-        """Append a signed 32-bit integer; return where it is."""
-        self._align(4)
-        offset = len(self.data)
-        self.data += INT32.pack(value)
-        return offset
-
-    def boolean(self, value: bool) -> None:
-        """Append a bool: one byte."""
-        self.data += b'\x01' if value else b'\x00'
-
-    def string(self, text: str) -> None:
-        """Append a string: UTF-8 length with the NUL, bytes, NUL; cut at a NUL, as rclpy does."""
-        encoded = text.split('\x00', 1)[0].encode()
-        self.uint32(len(encoded) + 1)
-        self.data += encoded + b'\x00'
-
-    def header(self, msg) -> None:
-        """Append a std_msgs/Header."""
-        self._align(4)
-        self.data += STAMP.pack(msg.header.stamp.sec, msg.header.stamp.nanosec)
-        self.string(msg.header.frame_id)
-
-    def values(self, count: int, itemsize: int = 8) -> int:
-        """Append `count` zeroed numbers, aligned when there are any; return where they start."""
-        if count:
-            self._align(itemsize)
-        offset = len(self.data)
-        self.data += bytes(itemsize * count)
-        return offset
+PROBE_STAMP = (0x1A2B3C4D, 0x05060708)
+"""The stamp a layout is checked with: every byte of it differs from a zero stamp's."""
 
 
 def _labelled_array_fields(writer: CdrWriter, msg: Float64MultiArray) -> None:
@@ -121,7 +74,7 @@ class SerializedMessage:
                    else np.pi * np.arange(1, count + 1)).astype(dtype).reshape(shape)
         fill(prototype, markers)
         if hasattr(prototype, 'header'):
-            prototype.header.stamp.sec, prototype.header.stamp.nanosec = MARKER_STAMP
+            prototype.header.stamp.sec, prototype.header.stamp.nanosec = PROBE_STAMP
         writer = CdrWriter()
         LEADING_FIELDS[msg_type](writer, prototype)
         offset = writer.values(markers.size, dtype.itemsize)
@@ -134,6 +87,10 @@ class SerializedMessage:
         if (deserialize_message(self.serialized(), msg_type)
                 != deserialize_message(serialize_message(prototype), msg_type)):
             raise LayoutError(f'{msg_type.__name__} laid out as CDR does not read back')
+
+    def stamp(self, sec: int, nanosec: int) -> None:
+        """Set the header stamp of a stamped message."""
+        write_stamp(self.buffer, sec, nanosec)
 
     def serialized(self) -> bytes:
         """Return the message's CDR bytes."""
@@ -149,7 +106,7 @@ class FramedMessage:
         self._frame_id: Optional[str] = None
         self._message: Optional[SerializedMessage] = None
 
-    def framed(self, frame_id: str) -> SerializedMessage:
+    def frame(self, frame_id: str) -> SerializedMessage:
         """Return the serialized message with `frame_id` in its header."""
         if frame_id != self._frame_id:
             prototype = self._build()

@@ -1,0 +1,59 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""The kinematics and contacts of one configuration: the held state in, an UpdateResult out."""
+
+from wbk_ros.core import RobotModel, RobotState, WholeBodyKinematics
+from wbk_ros.core.contacts import LegOdometry
+from wbk_ros.pipeline.config import Config
+from wbk_ros.pipeline.contacts import ContactTracker
+from wbk_ros.pipeline.result import UpdateResult
+from wbk_ros.pipeline.stance import stance_source
+
+
+class Estimator:
+    """
+    Runs one update: kinematics, then stance, slips and leg odometry, copied into a result.
+
+    Lives as long as the kinematics parameters (links, frames, contact model, reference frame,
+    detection, thresholds); the processor builds a new one when they change.
+    """
+
+    def __init__(self, model: RobotModel, config: Config):
+        self.kinematics = WholeBodyKinematics(
+            model, config.links or None, config.contact_frames, config.contact_model,
+            config.reference_frame, config.task_frames,
+            config.publish_drift or config.publish_momentum)
+        self.stance = stance_source(model, config)
+        self.contacts = ContactTracker(model, config, self.stance)
+        self.legs_without_base = (self.contacts.with_leg_odometry
+                                  and not self.stance.measures_forces)
+        """Leg odometry can be published before any odometry: fixed stance needs no vertical."""
+
+    def update(self, state: RobotState, stamp: tuple, received_ns: int) -> UpdateResult:
+        """Compute the update of the held state (base known), stamped (sec, nanosec)."""
+        k = self.kinematics.update(state.q, state.v if state.has_velocity else None)
+        contacts = self.contacts
+        states = contacts.update(k, state, stamp[0] * 1_000_000_000 + stamp[1])
+        forces = self.stance.normal_forces
+        return UpdateResult(stamp, received_ns, k, True, tuple(states.tolist()),
+                            None if forces is None else tuple(forces.tolist()),
+                            contacts.slip_mask, _copy(contacts.leg))
+
+    def update_legs_only(self, state: RobotState, stamp: tuple, received_ns: int
+                         ) -> UpdateResult:
+        """Compute leg odometry alone, from the joints (no base pose or twist known yet)."""
+        k = self.kinematics.update(state.q, None)
+        states = self.stance.states
+        self.contacts.update_leg_odometry(k, state, states)
+        return UpdateResult(stamp, received_ns, k, False, tuple(states.tolist()), None,
+                            0, _copy(self.contacts.leg))
+
+    def forget(self) -> None:
+        """Time ran back: drop held measurements."""
+        self.contacts.forget()
+
+
+def _copy(leg) -> 'LegOdometry | None':
+    if leg is None:
+        return None
+    return LegOdometry(leg.twist.copy(), leg.covariance.copy(), leg.angular_from_contacts)

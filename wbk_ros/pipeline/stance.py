@@ -1,0 +1,189 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Where each contact's stance comes from: one strategy, chosen once per configuration.
+
+`FixedStance` holds every contact in contact; `WrenchStance` takes the soles' measured wrenches
+(and owns their decoding and staleness); `EffortStance` estimates the forces from the joint
+efforts. The two that measure forces pass them through a Schmitt trigger.
+"""
+
+from dataclasses import dataclass
+import math
+from typing import Callable, Optional
+
+import numpy as np
+import pinocchio as pin
+
+from wbk_ros.core import ContactDetection, Kinematics, NonFiniteError, RobotModel, RobotState
+from wbk_ros.core.contacts import (
+    default_thresholds,
+    forces_from_efforts,
+    IN_CONTACT,
+    StanceTrigger,
+    UNKNOWN,
+)
+from wbk_ros.pipeline.config import Config
+from wbk_ros.wire.inputs import WrenchReader
+
+
+class StanceSource:
+    """Each contact's state at an update: 1 in contact, 0 not, 2 unknown."""
+
+    measures_forces = False
+    """Normal forces are measured or estimated (and published); else every contact stands."""
+    reads_efforts = False
+    """The joint states' efforts are read (and held per joint) for this strategy."""
+    force_on = force_off = math.nan
+    """The trigger's thresholds [N]; NaN where no force is judged."""
+    stale_count = 0
+    """Measurements that went stale (wrenches older than odom_timeout)."""
+
+    def __init__(self, count: int, states: np.ndarray):
+        self.count = count
+        self.states = states
+        """(count,) uint8 states of the last update, updated in place."""
+
+    def judge(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> np.ndarray:
+        """Return the states at this update (the `states` array)."""
+        raise NotImplementedError
+
+    normal_forces: Optional[np.ndarray] = None
+    """Normal force [N] along world +z of each contact at the last update; NaN unknown."""
+
+    def forget(self) -> None:
+        """Time ran back: what was held is no evidence any more."""
+
+
+class FixedStance(StanceSource):
+    """Every contact frame is in contact, always."""
+
+    def __init__(self, count: int):
+        super().__init__(count, np.full(count, IN_CONTACT, dtype=np.uint8))
+
+    def judge(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> np.ndarray:
+        """Return all in contact."""
+        return self.states
+
+
+class ForceStance(StanceSource):
+    """Stance from a normal force per contact through a Schmitt trigger (on above, off below)."""
+
+    measures_forces = True
+
+    def __init__(self, model: RobotModel, config: Config):
+        count = len(config.contact_frames)
+        derived_on, derived_off = default_thresholds(pin.computeTotalMass(model.pin_model), count)
+        self.trigger = StanceTrigger(count, config.contact_force_on or derived_on,
+                                     config.contact_force_off or derived_off)
+        super().__init__(count, self.trigger.states)
+        self.force_on, self.force_off = self.trigger.force_on, self.trigger.force_off
+        self.normal_forces = np.full(count, math.nan)
+
+    def judge(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> np.ndarray:
+        """Update the forces, then the trigger."""
+        return self.trigger.update(self._forces(k, state, joint_stamp_ns))
+
+    def _forces(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> list:
+        """Write normal_forces; return them as a list, None where unknown."""
+        raise NotImplementedError
+
+    def forget(self) -> None:
+        """Every contact is unknown until a new force comes."""
+        self.trigger.states[:] = UNKNOWN
+
+
+@dataclass
+class _HeldWrench:
+    """The last wrench of one contact: the force on the robot in a model frame, and its stamp."""
+
+    frame_id: int
+    force: np.ndarray
+    stamp_ns: int
+    stale: bool = False
+    """Counted once as stale; a newer wrench clears it."""
+
+
+class WrenchStance(ForceStance):
+    """Stance from each contact's measured WrenchStamped, held until it goes stale."""
+
+    def __init__(self, model: RobotModel, config: Config):
+        super().__init__(model, config)
+        self.model = model
+        self.frames = tuple(config.contact_frames)
+        self.stale_count = 0
+        """Wrenches that went stale (older than odom_timeout against the joint state)."""
+        self._stale_after_ns = int(config.odom_timeout * 1e9)
+        self._index = {frame: i for i, frame in enumerate(self.frames)}
+        self._readers = [WrenchReader() for _ in self.frames]
+        self._wrenches: list = [None] * self.count
+        self._frame_ids: dict = {}
+
+    def take_wrench(self, frame: str, data: bytes, clock_ns: Callable[[], int]) -> None:
+        """
+        Hold a serialized WrenchStamped for contact `frame`; StateError or FrameError if unfit.
+
+        An unfit wrench makes its contact unknown until a good one comes; a wrench for a frame
+        that is no contact (any more) is ignored.
+        """
+        i = self._index.get(frame)
+        if i is None:
+            return
+        self._wrenches[i] = None
+        msg = self._readers[i].read(data)
+        if not all(map(math.isfinite, msg.force)):
+            raise NonFiniteError(f'wrench for contact "{frame}" contains NaN or Inf')
+        frame_id = self._frame_ids.get(msg.frame_id)
+        if frame_id is None:
+            frame_id = self._frame_ids[msg.frame_id] = self.model.frame_id(
+                msg.frame_id, 'wrench frame')
+        stamp_ns = msg.sec * 1_000_000_000 + msg.nanosec or clock_ns()
+        self._wrenches[i] = _HeldWrench(frame_id, np.array(msg.force), stamp_ns)
+
+    def _forces(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> list:
+        forces = self.normal_forces
+        oldest = joint_stamp_ns - self._stale_after_ns
+        for i, held in enumerate(self._wrenches):
+            if held is not None and held.stamp_ns < oldest:
+                if not held.stale:
+                    held.stale = True
+                    self.stale_count += 1
+                held = None
+            forces[i] = (math.nan if held is None
+                         else float(k.frame_rotation(held.frame_id)[2].dot(held.force)))
+        return [None if math.isnan(force) else force for force in forces]
+
+    def forget(self) -> None:
+        """Drop the held wrenches: their contacts are unknown until new ones."""
+        self._wrenches = [None] * self.count
+        super().forget()
+
+
+class EffortStance(ForceStance):
+    """Stance from contact forces that explain the joint efforts quasi-statically."""
+
+    reads_efforts = True
+
+    def __init__(self, model: RobotModel, config: Config):
+        super().__init__(model, config)
+        self._rows = config.contact_model.rows
+
+    def _forces(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> list:
+        forces = self.normal_forces
+        if not state.efforts_complete or not self.count:
+            forces[:] = math.nan
+            return [None] * self.count
+        forces_from_efforts(k.stacked_aligned_contact_jacobian(), self._rows,
+                            k.nonlinear_effects(), state.tau, forces)
+        return forces.tolist()
+
+
+STRATEGIES = {ContactDetection.WRENCH: WrenchStance, ContactDetection.EFFORT: EffortStance}
+
+
+def stance_source(model: RobotModel, config: Config) -> StanceSource:
+    """Return the strategy `contact_detection` names, for the configured contact frames."""
+    strategy = STRATEGIES.get(config.contact_detection)
+    if strategy is None:
+        return FixedStance(len(config.contact_frames))
+    return strategy(model, config)
