@@ -25,8 +25,8 @@ CONTACTS = '[left_sole_link, right_sole_link]'
 
 
 def write_talos_bag(path: Path, seconds: float) -> Path:
-    from bag_files import motion, write_bag
-    from conftest import robot_urdf, TALOS
+    from support.bag_files import motion, write_bag
+    from support.robots import robot_urdf, TALOS
     from wbk_ros.core import RobotModel
     model = RobotModel.from_file(robot_urdf(TALOS))
     return write_bag(path, motion(model, int(seconds * 1000)), 'mcap',

@@ -24,12 +24,12 @@ sys.path.insert(0, str(HERE.parent / 'test'))
 os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
 os.environ.setdefault('ROS_DOMAIN_ID', str(os.getpid() % 90 + 5))
 
-from conftest import robot_urdf  # noqa: E402, I100 (after the sys.path set-up)
-import end_to_end  # noqa: E402
-from kinematics_reference import random_state  # noqa: E402
-from messages import joint_state, joint_values, odometry  # noqa: E402
+import end_to_end  # noqa: E402, I100 (after the sys.path set-up)
 import offline  # noqa: E402
-from test_lesson_recursion import Tree  # noqa: E402
+from support.kinematics_reference import random_state  # noqa: E402
+from support.lesson_recursion import Tree  # noqa: E402
+from support.messages import joint_state, joint_values, odometry  # noqa: E402
+from support.robots import robot_urdf  # noqa: E402
 from wbk_ros.core import RobotModel, RobotState, WholeBodyKinematics  # noqa: E402
 
 OFFLINE_SECONDS = 60.0

@@ -6,9 +6,8 @@ import argparse
 import sys
 
 from run_bench import inputs, ROBOTS, rss_mb
-
-from conftest import robot_urdf  # noqa: I100 (bench path setup in run_bench)
-from messages import joint_state, odometry
+from support.messages import joint_state, odometry  # noqa: I100 (bench path set in run_bench)
+from support.robots import robot_urdf
 from wbk_ros.core import RobotModel
 
 

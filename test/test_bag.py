@@ -8,12 +8,15 @@ import struct
 import subprocess
 import sys
 
-from bag_files import motion, read_bag, write_bag
-from conftest import robot_urdf, SOLO12, TALOS
+from geometry_msgs.msg import PoseArray
 import numpy as np
 import pytest
 from rclpy.qos import QoSProfile
-from ros_harness import Harness, LATCHED
+from rclpy.serialization import deserialize_message
+from std_msgs.msg import Float64MultiArray
+from support.bag_files import motion, read_bag, write_bag
+from support.harness import Harness, LATCHED
+from support.robots import robot_urdf, SOLO12, TALOS
 from wbk_ros.bag.main import main as wbk_bag
 from wbk_ros.bag.report import DPI, PANEL_INCHES
 from wbk_ros.core import RobotModel
@@ -23,6 +26,9 @@ from wbk_ros.pipeline import outputs
 
 ROBOTS = {'talos': (TALOS, ['left_sole_link', 'right_sole_link']),
           'solo12': (SOLO12, ['FL_FOOT', 'FR_FOOT', 'HL_FOOT', 'HR_FOOT'])}
+TASKS = {'talos': ['gripper_left_base_link'], 'solo12': ['base_link']}
+OPT_IN = {'publish_leg_odometry': True, 'publish_drift': True, 'publish_momentum': True}
+"""Every output that is per update (markers go by the clock: steady in the node, log in a bag)."""
 UPDATES = 120
 PARAMS = """/**:
   ros__parameters:
@@ -31,40 +37,44 @@ PARAMS = """/**:
 """
 
 
-def output_types(contacts) -> dict:
-    """Map the node's output topics to their message types."""
-    types = {f'/wbk/{output.topic[2:]}': output.msg_type for output in outputs.FIXED_OUTPUTS}
-    types.update({f'/wbk/contacts/{c}/twist': outputs.contact_twist(c).msg_type
-                  for c in contacts})
-    return types
+def output_types(contacts, tasks=()) -> dict:
+    """Map the node's output topics to their message types (opt-in ones with `tasks`)."""
+    opened = [*outputs.FIXED_OUTPUTS, *map(outputs.contact_twist, contacts)]
+    if tasks:
+        opened += [outputs.LEG_ODOMETRY, outputs.TASK_JACOBIAN, outputs.CONTACT_DRIFT,
+                   outputs.TASK_DRIFT, outputs.ANGULAR_MOMENTUM,
+                   outputs.CENTROIDAL_MOMENTUM_MATRIX, *map(outputs.task_pose, tasks),
+                   *map(outputs.task_twist, tasks)]
+    return {f'/wbk/{output.topic[2:]}': output.msg_type for output in opened}
 
 
 LATCHED_TOPICS = {f'/wbk/{output.topic[2:]}' for output in outputs.FIXED_OUTPUTS
                   if output.latched}
 
 
-def node_outputs(urdf: Path, contacts, messages, parameters: dict) -> dict:
+def node_outputs(urdf: Path, contacts, messages, parameters: dict, tasks=()) -> dict:
     """Feed the messages to wbk_node in process, in order; return {topic: [bytes, ...]}."""
     h = Harness({'urdf_path': str(urdf), 'contact_frames': contacts, **parameters})
     try:
         received = {}
-        for topic, msg_type in output_types(contacts).items():
+        for topic, msg_type in output_types(contacts, tasks).items():
             received[topic] = []
             qos = LATCHED if topic in LATCHED_TOPICS else QoSProfile(depth=10000)
             h.tester.create_subscription(msg_type, topic, received[topic].append, qos, raw=True)
         assert h.connected()
-        publishers = {'/odom': h.pub_odom, '/joint_states': h.pub_joints}
-        meters = {'/odom': h.node.health.odometry, '/joint_states': h.node.health.joint_states}
+        inputs = {'/odom': (h.pub_odom, 'base'), '/joint_states': (h.pub_joints, 'joints')}
         for _, topic, data in messages:
-            before = meters[topic].total
-            publishers[topic].publish(data)
-            assert h.spin_until(lambda: meters[topic].total > before)
+            h.deliver(*inputs[topic][:1], data, inputs[topic][1])
         expected = sum(topic == '/joint_states' for _, topic, _ in messages)
         assert h.spin_until(lambda: len(received['/wbk/link_poses']) >= expected, timeout=10)
         h.spin_for(0.2)
         return received
     finally:
         h.close()
+
+
+NODE_OUTPUTS: dict = {}
+"""The node's outputs per robot: the same for either storage, so the node runs once."""
 
 
 @pytest.mark.parametrize('storage', ['mcap', 'sqlite3'])
@@ -76,15 +86,21 @@ def test_every_output_is_the_bytes_the_node_publishes(tmp_path, robot, storage):
     bag = write_bag(tmp_path / 'in', messages, storage, urdf=robot_urdf(path).read_text())
     params = tmp_path / 'wbk.yaml'
     params.write_text(PARAMS.format(contacts='[' + ', '.join(contacts) + ']'))
+    tasks = TASKS[robot]
     code = wbk_bag([str(bag), '-o', str(tmp_path / 'out'), '--params-file', str(params),
                     '-p', 'reference_frame:=LOCAL', '-p', 'publish_jacobians:=true',
+                    '-p', f'task_frames:=[{tasks[0]}]',
+                    *(arg for name in OPT_IN for arg in ('-p', f'{name}:=true')),
                     '--storage', storage, '--quiet'])
     assert code == 0
     out = read_bag(tmp_path / 'out')
-    expected = node_outputs(robot_urdf(path), contacts, messages, {
-        'contact_model': 'surface', 'reference_frame': 'LOCAL', 'publish_jacobians': True})
+    if robot not in NODE_OUTPUTS:
+        NODE_OUTPUTS[robot] = node_outputs(robot_urdf(path), contacts, messages, {
+            'contact_model': 'surface', 'reference_frame': 'LOCAL', 'publish_jacobians': True,
+            'task_frames': tasks, **OPT_IN}, tasks)
+    expected = NODE_OUTPUTS[robot]
     joint_log_times = [log_ns for log_ns, topic, _ in messages if topic == '/joint_states']
-    for topic in output_types(contacts):
+    for topic in output_types(contacts, tasks):
         assert [data for _, data in out[topic]] == expected[topic], topic
         if topic not in LATCHED_TOPICS:
             assert [log_ns for log_ns, _ in out[topic]] == joint_log_times, topic
@@ -253,7 +269,7 @@ def test_the_demo_records_a_bag_wbk_bag_reads(tmp_path):
                'contact_frames:=[l_sole, r_sole]') == 0
     topics = read_bag(tmp_path / 'out')
     assert len(topics['/wbk/link_poses']) == len(topics['/joint_states']) == 250
-    stance = [np.frombuffer(data[-48:], dtype='<f8') for _, data in
+    stance = [np.array(deserialize_message(data, Float64MultiArray).data) for _, data in
               topics['/wbk/contact_residual']]
     assert max(np.linalg.norm(row.reshape(2, 3), axis=1).min() for row in stance) < 1e-9
 
@@ -268,7 +284,8 @@ def test_publish_rate_ticks_in_log_time(tmp_path):
     assert len(ticks) == 9
     for tick, (_, data) in zip(ticks, topics['/wbk/link_poses']):
         newest = max(log_ns for log_ns, _ in topics['/joint_states'] if log_ns <= tick)
-        assert struct.unpack_from('<iI', data, 4) == divmod(newest, 1_000_000_000)
+        stamp = deserialize_message(data, PoseArray).header.stamp
+        assert (stamp.sec, stamp.nanosec) == divmod(newest, 1_000_000_000)
 
 
 def test_a_namespace_moves_inputs_and_outputs(tmp_path):

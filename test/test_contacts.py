@@ -1,10 +1,10 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """The stance-contact solvers: the compiled helper against Eigen, and against closed forms."""
-from kinematics_reference import random_state
 import numpy as np
 import pinocchio as pin
 import pytest
+from support.kinematics_reference import random_state
 from wbk_ros.core import contacts, WholeBodyKinematics
 from wbk_ros.core.contacts import (
     default_thresholds,

@@ -1,12 +1,11 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """The core and the demo gait never import rclpy; wire, pipeline and bag never rclpy.node."""
-
 import subprocess
 import sys
 
-from conftest import PACKAGE_DIR
 import pytest
+from support.robots import PACKAGE_DIR
 
 BLOCK_RCLPY = """
 import sys

@@ -1,9 +1,9 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """The demo gait keeps its stance sole planted: pose fixed, and J_c v = 0 through the core."""
-from conftest import DEMO_URDF
 import numpy as np
 import pinocchio as pin
+from support.robots import DEMO_URDF
 from wbk_ros.core import RobotModel, RobotState, WholeBodyKinematics
 from wbk_ros.demo.gait import STEP_PERIOD, SteppingGait
 

@@ -1,12 +1,11 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """The compiled pose conversion against Eigen's quaternions, and the mapped placement memory."""
-
 from hypothesis import given, settings, strategies as st
-from kinematics_reference import random_state
 import numpy as np
 import pinocchio as pin
 import pytest
+from support.kinematics_reference import random_state
 from wbk_ros.core import frame_poses
 from wbk_ros.core.frame_poses import FramePoseReader
 

@@ -3,11 +3,11 @@
 """Kinematics against closed forms and finite differences of forward kinematics."""
 import math
 
-from conftest import fixture_urdf
-from kinematics_reference import EPS, expected_twists, random_state
 import numpy as np
 import pinocchio as pin
 import pytest
+from support.kinematics_reference import EPS, expected_twists, random_state
+from support.robots import fixture_urdf
 from wbk_ros.core import (
     FrameError,
     RobotModel,

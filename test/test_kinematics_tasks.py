@@ -4,12 +4,12 @@
 import math
 from xml.etree import ElementTree
 
-from conftest import robot_urdf, SOLO12, TALOS
-from kinematics_reference import EPS, expected_twists, placement, random_state
 import numpy as np
 import pinocchio as pin
 import pytest
-from test_lesson_recursion import Tree
+from support.kinematics_reference import EPS, expected_twists, placement, random_state
+from support.lesson_recursion import Tree
+from support.robots import robot_urdf, SOLO12, TALOS
 from wbk_ros.core import WholeBodyKinematics
 from wbk_ros.core.support import signed_distance, support_polygon
 

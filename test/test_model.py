@@ -1,8 +1,8 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """The loader: names, sizes, mimic joints, and every way a description is refused."""
-from conftest import DEMO_URDF, fixture_urdf
 import pytest
+from support.robots import DEMO_URDF, fixture_urdf
 from wbk_ros.core import FrameError, ModelError, RobotModel
 
 

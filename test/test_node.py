@@ -3,19 +3,19 @@
 """wbk_node end to end, in process: outputs against independent numbers, merging, rejections."""
 import math
 
-from conftest import DEMO_URDF, robot_urdf, TALOS
 from geometry_msgs.msg import TwistStamped
-from kinematics_reference import random_state
-from messages import joint_state, joint_state_of, odometry, stamp
 import numpy as np
 import pinocchio as pin
 from pinocchio.utils import zero
 import pytest
 from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
 from rclpy.experimental import EventsExecutor
-from ros_harness import Harness
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
+from support.harness import Harness
+from support.kinematics_reference import random_state
+from support.messages import joint_state, joint_state_of, odometry, stamp
+from support.robots import DEMO_URDF, robot_urdf, TALOS
 from wbk_ros.core import RobotModel
 from wbk_ros.demo.gait import STEP_PERIOD, SteppingGait
 import yaml

@@ -1,15 +1,15 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """The walking demo through the node's topics: stance from sole wrenches, slips, leg odometry."""
-from conftest import DEMO_URDF
 from geometry_msgs.msg import TwistWithCovarianceStamped, WrenchStamped
-from messages import stamp
 from nav_msgs.msg import Odometry
 import numpy as np
 import pytest
-from ros_harness import Harness, LATCHED
 from sensor_msgs.msg import JointState
 from std_msgs.msg import UInt8MultiArray
+from support.harness import Harness, LATCHED
+from support.messages import stamp
+from support.robots import DEMO_URDF
 from wbk_ros.core import RobotModel
 from wbk_ros.core.contacts import IN_CONTACT, NOT_IN_CONTACT
 from wbk_ros.demo.gait import STEP_PERIOD, SteppingGait

@@ -7,10 +7,7 @@ import subprocess
 import sys
 import time
 
-from conftest import DEMO_URDF, robot_urdf
 from geometry_msgs.msg import PoseArray
-from kinematics_reference import expected_twists, placement, random_state
-from messages import joint_state_of, odometry
 from nav_msgs.msg import Odometry
 import numpy as np
 import pinocchio as pin
@@ -20,6 +17,9 @@ from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
+from support.kinematics_reference import expected_twists, placement, random_state
+from support.messages import joint_state_of, odometry
+from support.robots import DEMO_URDF, robot_urdf
 from wbk_ros.core import RobotModel
 
 

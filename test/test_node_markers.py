@@ -1,12 +1,12 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """Markers and task topics through the node's topics, as RViz and a controller take them."""
-from conftest import DEMO_URDF
 from geometry_msgs.msg import PoseStamped, TwistStamped
-from messages import joint_state_of, odometry
 import numpy as np
-from ros_harness import Harness, LATCHED
 from std_msgs.msg import String, UInt8MultiArray
+from support.harness import Harness, LATCHED
+from support.messages import joint_state_of, odometry
+from support.robots import DEMO_URDF
 from visualization_msgs.msg import Marker, MarkerArray
 from wbk_ros.core import RobotModel
 

@@ -7,13 +7,13 @@ import subprocess
 import sys
 import time
 
-from conftest import DEMO_URDF, robot_urdf, SOLO12
-from messages import joint_state, odometry
 import pytest
 from rcl_interfaces.msg import Parameter as ParameterMsg, ParameterType, ParameterValue
 from rcl_interfaces.srv import GetParameters, SetParameters
 from rclpy.parameter import Parameter
-from ros_harness import Harness
+from support.harness import Harness
+from support.messages import joint_state, odometry
+from support.robots import DEMO_URDF, robot_urdf, SOLO12
 from wbk_ros.core import RobotModel
 
 WBK_NODE = str(Path(sys.executable).parent / 'wbk_node')

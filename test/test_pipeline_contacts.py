@@ -3,17 +3,17 @@
 """Contacts that come and go, through the input processor: stance, forces, leg odometry."""
 import logging
 
-from conftest import DEMO_URDF
 from geometry_msgs.msg import TwistWithCovarianceStamped, WrenchStamped
-from kinematics_reference import EPS, placement, random_state
-from messages import joint_values, odometry, stamp
 import numpy as np
 import pinocchio as pin
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
-from recording_sink import RecordingSink
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, UInt8MultiArray
+from support.kinematics_reference import EPS, placement, random_state
+from support.messages import joint_values, odometry, stamp
+from support.recording_sink import RecordingSink
+from support.robots import DEMO_URDF
 from wbk_ros.core import RobotModel
 from wbk_ros.core.contacts import (
     IN_CONTACT,

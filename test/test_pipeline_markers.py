@@ -3,17 +3,17 @@
 """Task, drift, momentum and marker outputs as the processor sends them, against references."""
 import logging
 
-from conftest import DEMO_URDF
 from geometry_msgs.msg import PoseStamped, TwistStamped, Vector3Stamped, WrenchStamped
-from kinematics_reference import expected_twists, placement, random_state
-from messages import joint_values, odometry, stamp
 import numpy as np
 import pinocchio as pin
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
-from recording_sink import RecordingSink
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
+from support.kinematics_reference import expected_twists, placement, random_state
+from support.messages import joint_values, odometry, stamp
+from support.recording_sink import RecordingSink
+from support.robots import DEMO_URDF
 from visualization_msgs.msg import Marker, MarkerArray
 from wbk_ros.core import RobotModel
 from wbk_ros.core.support import support_polygon

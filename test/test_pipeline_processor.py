@@ -3,11 +3,11 @@
 """The input rules without rclpy: streams, stamps, pairing, refusals, what the report says."""
 import logging
 
-from conftest import DEMO_URDF
-from messages import joint_state, odometry
 import pytest
 from rclpy.serialization import serialize_message
-from recording_sink import RecordingSink
+from support.messages import joint_state, odometry
+from support.recording_sink import RecordingSink
+from support.robots import DEMO_URDF
 from wbk_ros.core import RobotModel
 from wbk_ros.pipeline.config import config_from_values, config_values
 from wbk_ros.pipeline.diagnostics import take_snapshot, WARN

@@ -2,15 +2,13 @@
 # SPDX-License-Identifier: Apache-2.0
 """Every real robot description: loads and matches an independent model, or one-line refusal."""
 import math
-from pathlib import Path
-import site
 import xml.etree.ElementTree as ElementTree
 
-from conftest import fixture_urdf
-from kinematics_reference import expected_twists, placement, random_state
 import numpy as np
 import pinocchio as pin
 import pytest
+from support.kinematics_reference import expected_twists, placement, random_state
+from support.robots import fixture_urdf, robots_dir
 from wbk_ros.core import (
     FrameError,
     ModelError,
@@ -22,15 +20,7 @@ from wbk_ros.core.description import parse_description
 from wbk_ros.core.mimic import MimicCoupling
 
 
-def robots_root() -> Path:
-    for root in site.getsitepackages():
-        path = Path(root) / 'cmeel.prefix' / 'share' / 'example-robot-data' / 'robots'
-        if path.is_dir():
-            return path
-    raise FileNotFoundError('example-robot-data is not installed')
-
-
-ROBOTS = sorted(str(p.relative_to(robots_root())) for p in robots_root().rglob('*.urdf'))
+ROBOTS = sorted(str(p.relative_to(robots_dir())) for p in robots_dir().rglob('*.urdf'))
 REFUSED = {
     'alex_description/urdf/alex_psyonic_hands.urdf':
         'joint "Left_index_q2" mimics joint "index_q1", which the URDF does not have',
@@ -115,7 +105,7 @@ def assert_matches_reference(model: RobotModel, xml: str, seed: int) -> float:
 
 @pytest.mark.parametrize('relative', ROBOTS)
 def test_every_example_robot_loads_and_matches_or_is_refused_in_one_line(relative):
-    path = robots_root() / relative
+    path = robots_dir() / relative
     try:
         model = RobotModel.from_file(path)
     except ModelError as error:
@@ -132,7 +122,7 @@ def test_all_example_robots_are_swept_and_the_name_sharing_ones_load():
 
 
 def test_anymal_names_shared_by_link_and_joint_mean_the_link():
-    model = RobotModel.from_file(robots_root() / MUST_LOAD[0])
+    model = RobotModel.from_file(robots_dir() / MUST_LOAD[0])
     frame = model.pin_model.frames[model.frame_id('LF_HAA')]
     assert (frame.name, frame.type) == ('LF_HAA', pin.FrameType.BODY)
     k = WholeBodyKinematics(model, links=['LF_HAA'], contact_frames=['LF_HAA']).update(

@@ -4,10 +4,10 @@
 import array
 import math
 
-from conftest import fixture_urdf
 import numpy as np
 import pinocchio as pin
 import pytest
+from support.robots import fixture_urdf
 from wbk_ros.core import (
     ConfigError,
     LengthMismatchError,

@@ -1,10 +1,10 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """Property-based: whatever a joint state or odometry holds, only rejection errors escape."""
-from conftest import fixture_urdf
 from hypothesis import example, given, settings, strategies as st
 import numpy as np
 import pytest
+from support.robots import fixture_urdf
 from wbk_ros.core import RobotModel, RobotState, StateError, WholeBodyKinematics
 
 

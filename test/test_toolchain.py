@@ -13,10 +13,10 @@ import time
 from ament_flake8.main import main_with_errors as flake8_main
 from ament_pep257.main import main as pep257_main
 from catkin_pkg.package import parse_package
-from conftest import DEMO_URDF, PACKAGE_DIR
 import pytest
 import rclpy
 from rclpy.context import Context
+from support.robots import DEMO_URDF, PACKAGE_DIR
 from wbk_ros.core import frame_poses
 
 

@@ -1,15 +1,14 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """Inputs read from CDR bytes against rclpy's own deserialization of the same bytes."""
-
 from geometry_msgs.msg import WrenchStamped
 from hypothesis import given, settings, strategies as st
-from messages import odometry
 from nav_msgs.msg import Odometry
 import numpy as np
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
+from support.messages import odometry
 from wbk_ros.wire.cdr import MalformedMessageError
 from wbk_ros.wire.inputs import JointStateReader, OdometryReader, WrenchReader
 

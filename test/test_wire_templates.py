@@ -11,13 +11,13 @@ import logging
 
 from geometry_msgs.msg import PointStamped, PoseArray, TwistStamped, Vector3Stamped
 from hypothesis import given, settings, strategies as st
-from kinematics_reference import random_state
-from messages import joint_state_of, odometry
 import numpy as np
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
-from recording_sink import RecordingSink
 from std_msgs.msg import Float64MultiArray
+from support.kinematics_reference import random_state
+from support.messages import joint_state_of, odometry
+from support.recording_sink import RecordingSink
 from wbk_ros.core import WholeBodyKinematics
 from wbk_ros.pipeline.config import config_from_values
 from wbk_ros.pipeline.logs import ThrottledLog

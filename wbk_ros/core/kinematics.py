@@ -65,8 +65,9 @@ class WholeBodyKinematics:
         """`{}_R J_i`, the 6 x nv Jacobian of each contact frame at the last update."""
         self._coupling = model.coupling
         """Set where mimic joints are driven here: Pinocchio runs the full q, v."""
-        self._poses = FramePoseReader(self.data, [model.frame_id(name, 'link')
-                                                  for name in self.link_names])
+        self.link_pose_reader = FramePoseReader(self.data, [model.frame_id(name, 'link')
+                                                            for name in self.link_names])
+        """Reads the selected links' world poses from the last update's placements."""
         self._task_poses = FramePoseReader(self.data, self.task_ids)
         rows, contacts = self.contact_model.rows, len(self.contact_ids)
         self._velocities = np.zeros((contacts, 6))
@@ -87,10 +88,15 @@ class WholeBodyKinematics:
         where mimics are driven here."""
         self._cache: dict = {}
         """What this update derived beyond the Jacobians and twists; cleared by update()."""
+        self.velocities = read_only(self._velocities)
+        """(n, 6) twists [linear; angular] `{}_R v_i = J_i v` of the contact frames at the last
+        update with v (read-only)."""
+        self.residual = read_only(self._residual)
+        """Stacked `J_c v` in R at the last update with v: each contact's constraint rows, zero
+        under rigid contact (read-only)."""
         self._read_only = {name: read_only(array) for name, array in (
-            ('velocities', self._velocities), ('residual', self._residual),
             ('com', self._com[0]), ('com_velocity', self._com[1]),
-            ('poses', self._poses.poses), ('task_poses', self._task_poses.poses))}
+            ('poses', self.link_pose_reader.poses), ('task_poses', self._task_poses.poses))}
 
     @property
     def contact_rows(self) -> int:
@@ -135,24 +141,12 @@ class WholeBodyKinematics:
         """Return the last velocity in Pinocchio's layout (followers too where driven here)."""
         return self.v if self._coupling is None else self._coupling.expand_v(self.v)
 
-    def contact_velocities(self) -> np.ndarray:
-        """(n, 6) twists [linear; angular] `{}_R v_i = J_i v` of the contact frames, read-only."""
-        return self._read_only['velocities']
-
-    def contact_residual(self) -> np.ndarray:
-        """Stacked `J_c v` in R: each contact's constraint rows, zero under rigid contact."""
-        return self._read_only['residual']
-
     def link_poses(self) -> np.ndarray:
         """(N, 7) world poses [x y z qx qy qz qw] of the selected links, read-only."""
         if 'poses' not in self._cache:
-            self._poses.read()
+            self.link_pose_reader.read()
             self._cache['poses'] = True
         return self._read_only['poses']
-
-    def write_link_poses(self, out: np.ndarray) -> np.ndarray:
-        """Write the link poses into `out`, a C-contiguous (N, 7) float64 array."""
-        return self._poses.read(out)
 
     def aligned_contact_jacobians(self) -> list:
         """`{}_W J_i` of each contact frame, in LOCAL_WORLD_ALIGNED (its own frame, world axes)."""
@@ -293,8 +287,9 @@ class WholeBodyKinematics:
                                  False)
                 self._com[0], self._com[1] = self.data.com[0], self.data.vcom[0]
             else:
-                jacobian = self.independent(
-                    pin.jacobianCenterOfMass(self.model.pin_model, self.data, False))
+                jacobian = pin.jacobianCenterOfMass(self.model.pin_model, self.data, False)
+                if self._coupling is not None:
+                    jacobian = jacobian.dot(self._coupling.fold)
                 com = self._pinocchio_com
                 self._com[0] = self.data.com[0] if com is None else com
                 jacobian.dot(self.v, self._com[1])
@@ -339,13 +334,18 @@ class Kinematics:
             raise VelocityUnknownError(f'{what} needs velocities; this state has none')
         return owner
 
+    # The four below run on every update: their checks are written out, a call less each.
+
     def link_poses(self) -> np.ndarray:
         """(N, 7) world poses [x y z qx qy qz qw] of the selected links, in link_names order."""
         return self._check().link_poses()
 
     def write_link_poses(self, out: np.ndarray) -> np.ndarray:
         """Write link_poses() into `out`, a C-contiguous (N, 7) float64 array (a message's)."""
-        return self._check().write_link_poses(out)
+        owner = self._owner
+        if owner.generation != self._generation:
+            self._check()
+        return owner.link_pose_reader.read(out)
 
     def frame_placement(self, name: str) -> pin.SE3:
         """World placement `world_M_frame` of any frame (a copy)."""
@@ -385,11 +385,17 @@ class Kinematics:
 
     def contact_residual(self) -> np.ndarray:
         """Stacked `J_c v` in reference_frame: each contact frame's velocity, zero in contact."""
-        return self._velocity_owner('contact residual').contact_residual()
+        owner = self._owner
+        if owner.generation != self._generation or not self.has_velocity:
+            self._velocity_owner('contact residual')
+        return owner.residual
 
     def contact_velocities(self) -> np.ndarray:
         """(n_contacts, 6) twists [linear; angular] of the contact frames in reference_frame."""
-        return self._velocity_owner('contact velocity').contact_velocities()
+        owner = self._owner
+        if owner.generation != self._generation or not self.has_velocity:
+            self._velocity_owner('contact velocity')
+        return owner.velocities
 
     def task_poses(self) -> np.ndarray:
         """(k, 7) world poses [x y z qx qy qz qw] of the task frames, in task_frames order."""
@@ -441,7 +447,10 @@ class Kinematics:
 
     def com(self) -> np.ndarray:
         """Center of mass position [m] in the world frame."""
-        return self._check().center_of_mass()[0]
+        owner = self._owner
+        if owner.generation != self._generation:
+            self._check()
+        return owner.center_of_mass()[0]
 
     def com_velocity(self) -> np.ndarray:
         """Center of mass velocity [m/s] in the world frame."""

@@ -37,10 +37,11 @@ class ContactTracker:
         self.leg: Optional[LegOdometry] = None
         """Leg odometry of the last update (base_frame); None when no contact stood."""
         self._slip_squared = config.slip_threshold ** 2
+        self._all_in_contact = (IN_CONTACT,) * count
         self._leg = LegOdometry(np.zeros(6), np.zeros((6, 6)), True)
         """The arrays each update's leg odometry is written into."""
 
-    def update(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> np.ndarray:
+    def update(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> tuple:
         """Judge stance, slips and leg odometry at an update's kinematics; return the states."""
         states = self.stance.judge(k, state, joint_stamp_ns)
         if k.has_velocity:
@@ -49,17 +50,14 @@ class ContactTracker:
             self.update_leg_odometry(k, state, states)
         return states
 
-    def update_leg_odometry(self, k: Kinematics, state: RobotState, states: np.ndarray) -> None:
+    def update_leg_odometry(self, k: Kinematics, state: RobotState, states: tuple) -> None:
         """Fit leg odometry over the stance contacts, in base_frame; None while none stands."""
         self.leg = None
-        if not state.joint_velocities_complete:
-            return
-        stance = states.tolist()
-        if IN_CONTACT not in stance:
+        if not state.joint_velocities_complete or IN_CONTACT not in states:
             return
         stacked = k.stacked_aligned_contact_jacobian()
-        if stance.count(IN_CONTACT) < len(stance):
-            stacked = stacked[np.repeat(states == IN_CONTACT, self.rows)]
+        if states != self._all_in_contact:
+            stacked = stacked[np.repeat(np.array(states) == IN_CONTACT, self.rows)]
         angular = state.v[3:6] if state.base_known else None
         out = self._leg
         leg = leg_odometry(stacked, self.rows, state.v, angular, out)
@@ -69,11 +67,11 @@ class ContactTracker:
             out.covariance[:] = to_base.dot(leg.covariance).dot(to_base.T)
         self.leg = LegOdometry(out.twist, out.covariance, leg.angular_from_contacts)
 
-    def _check_slips(self, residual: np.ndarray, states: np.ndarray) -> None:
+    def _check_slips(self, residual: np.ndarray, states: tuple) -> None:
         """Mark contacts in contact moving faster than slip_threshold; count new slips."""
         fast = contacts_above_speed(residual, self.rows, self._slip_squared)
-        if fast:
-            fast &= sum(1 << i for i, state in enumerate(states.tolist()) if state == IN_CONTACT)
+        if fast and states != self._all_in_contact:
+            fast &= sum(1 << i for i, state in enumerate(states) if state == IN_CONTACT)
         if fast != self.slip_mask:
             self.slips += bin(fast & ~self.slip_mask).count('1')
             self.slip_mask = fast

@@ -22,7 +22,7 @@ from wbk_ros.pipeline.markers import MarkerOutput
 from wbk_ros.pipeline.outputs import Sink
 from wbk_ros.pipeline.result import UpdateResult
 from wbk_ros.wire import conversions
-from wbk_ros.wire.templates import FramedMessage, SerializedMessage
+from wbk_ros.wire.templates import FramedMessage, SerializedMessage, stamp_messages
 
 
 class OutputEncoder:
@@ -107,35 +107,31 @@ class OutputEncoder:
     def send(self, result: UpdateResult, world_frame: str, base_frame: str) -> None:
         """Copy `result` into the outputs and send them (leg odometry in `base_frame`)."""
         if result.with_base:
-            self._send_update(result, world_frame)
+            if world_frame != self._world_frame:
+                self._frame_outputs(world_frame)
+            k = result.kinematics
+            stamp_messages(self._stamped, *result.stamp)
+            poses, com = self._framed_poses, self._framed_com
+            k.write_link_poses(poses.values)
+            self._send_poses(poses.buffer)
+            com.values[:] = k.com()
+            self._send_com(com.buffer)
+            if self.with_jacobian:
+                self.jacobian.values[:] = k.contact_jacobian()
+                self._send_jacobian(self.jacobian.buffer)
+            if k.has_velocity:
+                self._send_velocities(k)
+            if self.measures_forces:
+                self.states.values[:] = result.contact_states
+                self._send_states(self.states.buffer)
+                self.forces.values[:] = result.normal_forces
+                self._send_forces(self.forces.buffer)
+            if self.controller is not None:
+                self.controller.send(k, result.stamp, world_frame)
+            if self.markers is not None and self.markers.due(result.received_ns):
+                self.markers.send(result, world_frame)
         if self.with_leg_odometry:
             self._send_leg_odometry(result, base_frame)
-
-    def _send_update(self, result: UpdateResult, world_frame: str) -> None:
-        if world_frame != self._world_frame:
-            self._frame_outputs(world_frame)
-        k, (sec, nanosec) = result.kinematics, result.stamp
-        for message in self._stamped:
-            message.stamp(sec, nanosec)
-        poses, com = self._framed_poses, self._framed_com
-        k.write_link_poses(poses.values)
-        self._send_poses(poses.buffer)
-        com.values[:] = k.com()
-        self._send_com(com.buffer)
-        if self.with_jacobian:
-            self.jacobian.values[:] = k.contact_jacobian()
-            self._send_jacobian(self.jacobian.buffer)
-        if k.has_velocity:
-            self._send_velocities(k)
-        if self.measures_forces:
-            self.states.values[:] = result.contact_states
-            self._send_states(self.states.buffer)
-            self.forces.values[:] = result.normal_forces
-            self._send_forces(self.forces.buffer)
-        if self.controller is not None:
-            self.controller.send(k, result.stamp, world_frame)
-        if self.markers is not None and self.markers.due(result.received_ns):
-            self.markers.send(result, world_frame)
 
     def _send_leg_odometry(self, result: UpdateResult, base_frame: str) -> None:
         """Send the result's leg odometry, if it has one."""

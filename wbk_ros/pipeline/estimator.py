@@ -34,26 +34,25 @@ class Estimator:
         k = self.kinematics.update(state.q, state.v if state.has_velocity else None)
         contacts = self.contacts
         states = contacts.update(k, state, stamp[0] * 1_000_000_000 + stamp[1])
-        forces = self.stance.normal_forces
-        return UpdateResult(stamp, received_ns, k, True, tuple(states.tolist()),
+        forces, leg = self.stance.normal_forces, contacts.leg
+        return UpdateResult(stamp, received_ns, k, True, states,
                             None if forces is None else tuple(forces.tolist()),
-                            contacts.slip_mask, _copy(contacts.leg))
+                            contacts.slip_mask, None if leg is None else _copy(leg))
 
     def update_legs_only(self, state: RobotState, stamp: tuple, received_ns: int
                          ) -> UpdateResult:
         """Compute leg odometry alone, from the joints (no base pose or twist known yet)."""
         k = self.kinematics.update(state.q, None)
-        states = self.stance.states
+        states = tuple(self.stance.states.tolist())
         self.contacts.update_leg_odometry(k, state, states)
-        return UpdateResult(stamp, received_ns, k, False, tuple(states.tolist()), None,
-                            0, _copy(self.contacts.leg))
+        leg = self.contacts.leg
+        return UpdateResult(stamp, received_ns, k, False, states, None, 0,
+                            None if leg is None else _copy(leg))
 
     def forget(self) -> None:
         """Time ran back: drop held measurements."""
         self.contacts.forget()
 
 
-def _copy(leg) -> 'LegOdometry | None':
-    if leg is None:
-        return None
+def _copy(leg: LegOdometry) -> LegOdometry:
     return LegOdometry(leg.twist.copy(), leg.covariance.copy(), leg.angular_from_contacts)

@@ -44,8 +44,8 @@ class StanceSource:
         self.states = states
         """(count,) uint8 states of the last update, updated in place."""
 
-    def judge(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> np.ndarray:
-        """Return the states at this update (the `states` array)."""
+    def judge(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> tuple:
+        """Judge the states at this update: return them as a tuple, `states` updated too."""
         raise NotImplementedError
 
     normal_forces: Optional[np.ndarray] = None
@@ -60,10 +60,11 @@ class FixedStance(StanceSource):
 
     def __init__(self, count: int):
         super().__init__(count, np.full(count, IN_CONTACT, dtype=np.uint8))
+        self._all_in_contact = (IN_CONTACT,) * count
 
-    def judge(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> np.ndarray:
+    def judge(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> tuple:
         """Return all in contact."""
-        return self.states
+        return self._all_in_contact
 
 
 class ForceStance(StanceSource):
@@ -80,9 +81,9 @@ class ForceStance(StanceSource):
         self.force_on, self.force_off = self.trigger.force_on, self.trigger.force_off
         self.normal_forces = np.full(count, math.nan)
 
-    def judge(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> np.ndarray:
+    def judge(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> tuple:
         """Update the forces, then the trigger."""
-        return self.trigger.update(self._forces(k, state, joint_stamp_ns))
+        return tuple(self.trigger.update(self._forces(k, state, joint_stamp_ns)).tolist())
 
     def _forces(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> list:
         """Write normal_forces; return them as a list, None where unknown."""

@@ -25,7 +25,8 @@ from wbk_ros.wire.cdr import (
     FRAME_ID,
     MalformedMessageError,
     not_little_endian,
-    read_stamp,
+    STAMP,
+    STAMP_OFFSET,
     UINT32,
 )
 
@@ -138,7 +139,7 @@ class JointStateReader:
             raise MalformedMessageError(f'{len(data)} bytes cannot hold a JointState')
         if data[:2] != ENCAPSULATION:
             raise not_little_endian(data, 'JointState')
-        sec, nanosec = read_stamp(data)
+        sec, nanosec = STAMP.unpack_from(data, STAMP_OFFSET)
         layout = self._layout
         if (layout is not None and layout.matches(data)
                 and self._names_match(data, layout.names_at)):
@@ -256,7 +257,7 @@ class OdometryReader:
         if layout is None or not layout.matches(data):
             layout = self._layout = _OdometryLayout.of(data)
         values = POSE_AND_TWIST.unpack_from(data, layout.values_at)
-        sec, nanosec = read_stamp(data)
+        sec, nanosec = STAMP.unpack_from(data, STAMP_OFFSET)
         return OdometryMessage(sec, nanosec, *layout.names, values[:3], values[3:7],
                                values[7:10], values[10:])
 
@@ -285,5 +286,5 @@ class WrenchReader:
         if end > len(data):
             raise MalformedMessageError(f'message ends at byte {len(data)}, {end} needed')
         values = WRENCH.unpack_from(data, self._values_at)
-        sec, nanosec = read_stamp(data)
+        sec, nanosec = STAMP.unpack_from(data, STAMP_OFFSET)
         return WrenchMessage(sec, nanosec, self._frame_id, values[:3], values[3:])

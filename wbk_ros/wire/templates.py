@@ -11,7 +11,7 @@ once, checks them by deserializing with rclpy, and then writes new values straig
 its buffer held).
 """
 
-from typing import Callable, Optional
+from typing import Callable, Optional, Sequence
 
 from geometry_msgs.msg import (
     PointStamped,
@@ -25,7 +25,7 @@ import numpy as np
 from rclpy.serialization import deserialize_message, serialize_message
 from std_msgs.msg import Float64MultiArray, UInt8MultiArray
 
-from wbk_ros.wire.cdr import CdrWriter, LayoutError, write_stamp
+from wbk_ros.wire.cdr import CdrWriter, LayoutError, STAMP, STAMP_BYTES, write_stamp
 
 PROBE_STAMP = (0x1A2B3C4D, 0x05060708)
 """The stamp a layout is checked with: every byte of it differs from a zero stamp's."""
@@ -95,6 +95,13 @@ class SerializedMessage:
     def serialized(self) -> bytes:
         """Return the message's CDR bytes."""
         return bytes(self.buffer)
+
+
+def stamp_messages(messages: Sequence[SerializedMessage], sec: int, nanosec: int) -> None:
+    """Set the header stamp of several stamped messages (packed once)."""
+    stamp = STAMP.pack(sec, nanosec)
+    for message in messages:
+        message.buffer[STAMP_BYTES] = stamp
 
 
 class FramedMessage:

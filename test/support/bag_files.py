@@ -1,15 +1,14 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """Bags written for tests with rosbags: a robot's motion as joint states and odometry."""
-
 import math
 from pathlib import Path
 
-from messages import joint_state, odometry
 import numpy as np
 from rclpy.serialization import serialize_message
 from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 from std_msgs.msg import String
+from support.messages import joint_state, odometry
 from wbk_ros.bag.sink import TYPESTORE
 
 START_S = 100.0

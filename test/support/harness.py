@@ -2,6 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """In-process ROS test harness: a wbk node, a tester node, and an executor spun on demand."""
 
+from collections import Counter
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
@@ -17,9 +18,41 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, String
 
 from wbk_ros.node import WbkNode
+from wbk_ros.pipeline.events import ProcessorListener
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+class EventCounter(ProcessorListener):
+    """Counts the processor's events by kind, keeping the last rejection's reason."""
+
+    def __init__(self):
+        self.counts = Counter()
+        self.last_rejection = None
+
+    def on_model(self, model) -> None:
+        self.counts['model'] += 1
+
+    def on_base(self, stamp_ns: int) -> None:
+        self.counts['base'] += 1
+
+    def on_joints(self, stamp_ns: int) -> None:
+        self.counts['joints'] += 1
+
+    def on_update(self, result) -> None:
+        self.counts['update'] += 1
+
+    def on_rejection(self, reason: str, text: str) -> None:
+        self.counts['rejection'] += 1
+        self.last_rejection = reason
+
+    def on_time_jump(self, stamp_ns: int) -> None:
+        self.counts['time_jump'] += 1
+
+    def total(self, *kinds: str) -> int:
+        """Return how many events of the given kinds came so far."""
+        return sum(self.counts[kind] for kind in kinds)
 
 
 class Harness:
@@ -31,6 +64,8 @@ class Harness:
         overrides = [Parameter(name, value=value) for name, value in parameters.items()]
         self.node = WbkNode(message_info=executor_class is not EventsExecutor,
                             context=self.context, parameter_overrides=overrides)
+        self.events = EventCounter()
+        self.node.processor.add_listener(self.events)
         self.tester = rclpy.create_node('tester', context=self.context)
         self.executor = executor_class(context=self.context)
         self.executor.add_node(self.node)
@@ -71,18 +106,20 @@ class Harness:
         return self.spin_until(lambda: self.pub_joints.get_subscription_count() > 0
                                and self.pub_odom.get_subscription_count() > 0, timeout)
 
+    def deliver(self, publisher, msg, kind: str, timeout: float = 5.0) -> None:
+        """Publish `msg` and spin until the processor took it (`kind`) or refused it."""
+        before = self.events.total(kind, 'rejection')
+        publisher.publish(msg)
+        assert self.spin_until(lambda: self.events.total(kind, 'rejection') > before, timeout)
+
     def send(self, odom=None, joints=None, expect_poses: bool = True, timeout: float = 5.0):
         """Publish odometry (waiting for it to land), then a joint state; returns new poses."""
         if odom is not None:
-            before = self.node.health.odometry.total
-            self.pub_odom.publish(odom)
-            assert self.spin_until(lambda: self.node.health.odometry.total > before, timeout)
+            self.deliver(self.pub_odom, odom, 'base', timeout)
         if joints is None:
             return None
         count = len(self.received['poses'])
-        before = self.node.health.joint_states.total
-        self.pub_joints.publish(joints)
-        assert self.spin_until(lambda: self.node.health.joint_states.total > before, timeout)
+        self.deliver(self.pub_joints, joints, 'joints', timeout)
         if expect_poses:
             assert self.spin_until(lambda: len(self.received['poses']) > count, timeout)
             return self.received['poses'][-1]
