@@ -21,7 +21,7 @@ from wbk_ros.core import frame_poses
 
 
 NESTED = 'WBK_NESTED_COLCON_TEST'
-SOURCES = ['wbk_ros', 'test', 'bench', 'scripts', 'setup.py']
+SOURCES = ['wbk_ros', 'test', 'bench', 'setup.py']
 LICENSE = re.compile(
     r'^# Copyright \d{4} wbk_ros developers\n# SPDX-License-Identifier: Apache-2.0\n')
 C_LICENSE = re.compile(

@@ -33,7 +33,7 @@ class RunRecord:
     slip_threshold: float
     times_ns: list = field(default_factory=list)
     residuals: list = field(default_factory=list)
-    """Per update, (contacts, rows) J_c v; absent (NaN) where the update had no velocities."""
+    """Per update with velocities (the only ones kept), (contacts, rows) J_c v."""
     com: list = field(default_factory=list)
     com_velocity: list = field(default_factory=list)
     states: list = field(default_factory=list)

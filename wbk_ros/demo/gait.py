@@ -62,9 +62,9 @@ class SteppingGait:
                  with_efforts: bool = True):
         self.model = model
         self.slip_step = slip_step
+        """The step (0, 1, ...) during which the stance sole slides; None: it never does."""
         self.with_efforts = with_efforts
         """Compute the joint efforts (RNEA per sample); without, samples carry none."""
-        """The step (0, 1, ...) during which the stance sole slides; None: it never does."""
         self.weight = pin.computeTotalMass(model.pin_model) * GRAVITY
         self.joint_names = model.joint_names
         self._data = model.pin_model.createData()
