@@ -22,7 +22,7 @@ from wbk_ros.node import parameters
 from wbk_ros.node.publisher_sink import PublisherSink
 from wbk_ros.node.qos import INPUT_QOS, INPUT_QOS_OVERRIDES, LATCHED_QOS
 from wbk_ros.pipeline import outputs
-from wbk_ros.pipeline.config import config_from_values, FRAME_PARAMETERS
+from wbk_ros.pipeline.config import config_from_values, FRAME_PARAMETERS, SPEC
 from wbk_ros.pipeline.diagnostics import diagnostics_message, take_snapshot
 from wbk_ros.pipeline.processor import check_frames, guarded, InputProcessor
 from wbk_ros.pipeline.topic_names import wrench_topic
@@ -152,7 +152,23 @@ class WbkNode(Node):
         return [parameters.normalized(parameter) for parameter in changed]
 
     def _check_parameters(self, changed: list) -> SetParametersResult:
-        """Refuse bad values, frames the model lacks, and a description that does not fit."""
+        """
+        Refuse bad values, frames the model lacks, and a description that does not fit.
+
+        Only the node's own parameters are judged: rclpy's (`qos_overrides.*`, declared with a
+        subscription; `use_sim_time`) pass as rclpy set them. Nothing raised here ends the node.
+        """
+        changed = [p for p in changed if p.name in SPEC]
+        if not changed:
+            return SetParametersResult(successful=True)
+        try:
+            return self._judge_parameters(changed)
+        except Exception as error:  # noqa: B902 - a parameter callback must never end the node
+            self.health.events['internal_error'] += 1
+            self.log.error(f'checking parameters failed: {error!r}')
+            return SetParametersResult(successful=False, reason=f'internal error: {error}')
+
+    def _judge_parameters(self, changed: list) -> SetParametersResult:
         proposed = parameters.values(self)
         proposed.update({p.name: p.value for p in changed})
         names = {p.name for p in changed}
@@ -178,9 +194,12 @@ class WbkNode(Node):
         self._accepted_model = model if 'robot_description' in names else None
         return SetParametersResult(successful=True)
 
+    @guarded
     def _apply_parameters(self, changed: list) -> None:
         """Rebuild what the change invalidates; keep the rest of the held state."""
-        names = {p.name for p in changed}
+        names = {p.name for p in changed if p.name in SPEC}
+        if not names:
+            return
         config = config_from_values(parameters.values(self))
         model, self._accepted_model = self._accepted_model, None
         if model is not None:
