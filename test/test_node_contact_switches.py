@@ -85,3 +85,46 @@ def test_switching_to_wrench_at_runtime_subscribes_the_wrenches_and_keeps_runnin
         assert robot.h.node.health.events['internal_error'] == 0
     finally:
         robot.close()
+
+
+def test_a_threshold_change_keeps_each_contact_in_its_state():
+    robot = Robot(contact_detection='wrench')
+    try:
+        assert robot.step(1.0, {'l_sole': 700.0, 'r_sole': 700.0}) == [1, 1]
+        result = set_remote(robot.h, 'contact_force_on', number(800.0))
+        assert result.successful, result.reason
+        assert robot.step(1.01, {'l_sole': 700.0, 'r_sole': 700.0}) == [1, 1]
+        assert robot.step(1.02, {'l_sole': 700.0, 'r_sole': 50.0}) == [1, 0]
+        assert robot.step(1.03, {'l_sole': 700.0, 'r_sole': 700.0}) == [1, 0]
+        assert robot.step(1.04, {'l_sole': 900.0, 'r_sole': 900.0}) == [1, 1]
+    finally:
+        robot.close()
+
+
+def test_a_short_wrench_gap_leaves_stance_as_it_was():
+    robot = Robot(contact_detection='wrench')
+    try:
+        assert robot.step(1.0, {'l_sole': 700.0, 'r_sole': 5.0}) == [1, 0]
+        assert robot.step(1.15, {}) == [2, 2]
+        forces = MODEL_DERIVED_ON - 1.0
+        assert robot.step(1.16, {'l_sole': forces, 'r_sole': forces}) == [1, 0]
+    finally:
+        robot.close()
+
+
+MODEL_DERIVED_ON = 144.0
+"""The demo humanoid's derived contact_force_on with two soles [N] (m g / 4)."""
+
+
+@pytest.mark.parametrize('name, value, derived', [
+    ('contact_force_on', 70.0, 'contact_force_off'),
+    ('contact_force_off', 500.0, 'contact_force_on')])
+def test_a_threshold_pair_is_judged_with_its_derived_half(name, value, derived):
+    robot = Robot(contact_detection='wrench')
+    try:
+        result = set_remote(robot.h, name, number(value))
+        assert not result.successful
+        assert 'contact_force_off' in result.reason and derived in result.reason
+        assert getattr(robot.h.node.config, name) == 0.0
+    finally:
+        robot.close()

@@ -138,6 +138,10 @@ def test_diagnostics_carry_the_fully_qualified_node_name():
     (['-p', 'contact_frames:=[foot.left-1, foot_left_1]'],
      'parameter "contact_frames": "foot.left-1" and "foot_left_1" both become topic token '
      '"foot_left_1"'),
+    (['-p', 'contact_frames:=[l_sole, r_sole]', '-p', 'contact_detection:=wrench',
+      '-p', 'contact_force_off:=500.0'],
+     'parameter "contact_force_off" (500 N) must be below "contact_force_on" (derived 143.9 N) '
+     'for model "wbk_demo_humanoid"'),
 ])
 def test_a_bad_type_at_start_up_exits_1_in_one_line(ros_args, line):
     result = subprocess.run([WBK_NODE, '--ros-args', '-p', f'urdf_path:={DEMO_URDF}',

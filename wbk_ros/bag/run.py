@@ -16,11 +16,11 @@ from std_msgs.msg import String
 from wbk_ros.bag import parameters, report
 from wbk_ros.bag.reader import BagDamage, BagError, open_bag, Record
 from wbk_ros.bag.sink import BagSink, resolve
-from wbk_ros.core import ConfigError, ContactDetection, FrameError, ModelError, RobotModel
+from wbk_ros.core import ConfigError, ContactDetection, ModelError, RobotModel
 from wbk_ros.pipeline.config import Config, config_from_values
 from wbk_ros.pipeline.events import ProcessorListener
 from wbk_ros.pipeline.logs import ThrottledLog
-from wbk_ros.pipeline.processor import InputProcessor
+from wbk_ros.pipeline.processor import DOES_NOT_FIT, InputProcessor
 from wbk_ros.pipeline.result import UpdateResult
 from wbk_ros.pipeline.topic_names import wrench_topic
 
@@ -99,7 +99,7 @@ class BagRun:
         if model is not None:
             try:
                 run.processor.use_model(model)
-            except FrameError as error:
+            except DOES_NOT_FIT as error:
                 run.writer.close()
                 raise Refused(str(error)) from None
         return run

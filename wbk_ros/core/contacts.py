@@ -57,25 +57,35 @@ class StanceTrigger:
     """
     A Schmitt trigger per contact: in contact above `force_on`, out of it below `force_off`.
 
-    A contact whose force is unknown is UNKNOWN; its first known force between the thresholds
-    counts as not in contact (stance needs the `force_on` evidence).
+    A contact whose force is unknown is UNKNOWN but remembers its last known state: a force that
+    returns between the thresholds resumes it. A contact never known takes a first force between
+    the thresholds as not in contact (stance needs the `force_on` evidence).
     """
 
     def __init__(self, contacts: int, force_on: float, force_off: float):
         self.force_on, self.force_off = force_on, force_off
         self.states = np.full(contacts, UNKNOWN, dtype=np.uint8)
+        self.last_known = [UNKNOWN] * contacts
+        """Each contact's last state from a known force (UNKNOWN: never, or forgotten)."""
 
     def update(self, forces: Sequence[Optional[float]]) -> np.ndarray:
         """Take each contact's normal force [N] (None: unknown); return the states."""
-        states = self.states
+        states, known = self.states, self.last_known
         for i, force in enumerate(forces):
             if force is None:
                 states[i] = UNKNOWN
-            elif force > self.force_on:
-                states[i] = IN_CONTACT
-            elif force < self.force_off or states[i] == UNKNOWN:
-                states[i] = NOT_IN_CONTACT
+                continue
+            if force > self.force_on:
+                known[i] = IN_CONTACT
+            elif force < self.force_off or known[i] == UNKNOWN:
+                known[i] = NOT_IN_CONTACT
+            states[i] = known[i]
         return states
+
+    def forget(self) -> None:
+        """Every contact unknown, and no state to resume."""
+        self.states[:] = UNKNOWN
+        self.last_known = [UNKNOWN] * len(self.states)
 
 
 def stack_rows(jacobians: Sequence[np.ndarray], rows: int) -> np.ndarray:

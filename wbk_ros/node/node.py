@@ -22,9 +22,9 @@ from wbk_ros.node import parameters
 from wbk_ros.node.publisher_sink import PublisherSink
 from wbk_ros.node.qos import INPUT_QOS, INPUT_QOS_OVERRIDES, LATCHED_QOS
 from wbk_ros.pipeline import outputs
-from wbk_ros.pipeline.config import config_from_values, FRAME_PARAMETERS, SPEC
+from wbk_ros.pipeline.config import config_from_values, FIT_PARAMETERS, SPEC
 from wbk_ros.pipeline.diagnostics import diagnostics_message, take_snapshot
-from wbk_ros.pipeline.processor import check_frames, guarded, InputProcessor
+from wbk_ros.pipeline.processor import check_fits, DOES_NOT_FIT, guarded, InputProcessor
 from wbk_ros.pipeline.topic_names import wrench_topic
 
 DIAGNOSTICS_PERIOD = 1.0
@@ -182,10 +182,10 @@ class WbkNode(Node):
                     self.processor.refuse_description(str(error))
                     raise
             if model is not None and ('robot_description' in names
-                                      or not names.isdisjoint(FRAME_PARAMETERS)):
+                                      or not names.isdisjoint(FIT_PARAMETERS)):
                 try:
-                    check_frames(model, config)
-                except FrameError as error:
+                    check_fits(model, config)
+                except DOES_NOT_FIT as error:
                     if 'robot_description' in names:
                         self.processor.refuse_description(f'model "{model.name}": {error}')
                     raise

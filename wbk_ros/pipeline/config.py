@@ -85,6 +85,9 @@ NON_NEGATIVE = ('publish_rate', 'odom_timeout', 'slip_threshold', 'contact_force
                 'contact_force_off', 'markers_rate')
 FRAME_PARAMETERS = ('base_frame', 'links', 'contact_frames', 'task_frames')
 """Parameters that name frames of the model, checked against it."""
+FIT_PARAMETERS = (*FRAME_PARAMETERS, 'contact_detection', 'contact_force_on',
+                  'contact_force_off')
+"""Parameters checked against the model: its frames, and its mass for derived thresholds."""
 
 
 @dataclass(frozen=True)

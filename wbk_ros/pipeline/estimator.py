@@ -2,6 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """The kinematics and contacts of one configuration: the held state in, an UpdateResult out."""
 
+from typing import Optional
+
 from wbk_ros.core import RobotModel, RobotState, WholeBodyKinematics
 from wbk_ros.core.contacts import LegOdometry
 from wbk_ros.pipeline.config import Config
@@ -18,13 +20,20 @@ class Estimator:
     detection, thresholds); the processor builds a new one when they change.
     """
 
-    def __init__(self, model: RobotModel, config: Config):
+    def __init__(self, model: RobotModel, config: Config, previous: Optional['Estimator'] = None):
+        """
+        Set up for `config`, keeping some of `previous`, the configuration before.
+
+        Its stance and slip count stay where the model, contact frames and detection do.
+        """
         self.kinematics = WholeBodyKinematics(
             model, config.links or None, config.contact_frames, config.contact_model,
             config.reference_frame, config.task_frames,
             config.publish_drift or config.publish_momentum)
-        self.stance = stance_source(model, config)
+        self.stance = stance_source(model, config, previous and previous.stance)
         self.contacts = ContactTracker(model, config, self.stance)
+        if previous is not None and previous.stance is self.stance:
+            self.contacts.slips = previous.contacts.slips
         self.legs_without_base = (self.contacts.with_leg_odometry
                                   and not self.stance.measures_forces)
         """Leg odometry can be published before any odometry: fixed stance needs no vertical."""

@@ -16,6 +16,7 @@ from typing import Callable, Optional, Protocol
 import numpy as np
 
 from wbk_ros.core import (
+    ConfigError,
     FrameError,
     ModelError,
     NoKnownJointsError,
@@ -33,7 +34,7 @@ from wbk_ros.pipeline.markers import support_of
 from wbk_ros.pipeline.outputs import Sink
 from wbk_ros.pipeline.result import UpdateResult
 from wbk_ros.pipeline.snapshot import ContactsSnapshot, ProcessorSnapshot
-from wbk_ros.pipeline.stance import WrenchStance
+from wbk_ros.pipeline.stance import check_thresholds, WrenchStance
 from wbk_ros.wire.inputs import JointStateReader, OdometryReader
 
 LOG_THROTTLE = 1.0
@@ -43,6 +44,9 @@ KINEMATICS_PARAMETERS = frozenset((
     'slip_threshold', 'odom_timeout', 'task_frames', 'publish_drift', 'publish_momentum',
     'markers_rate'))
 """Parameters whose change rebuilds the kinematics, contacts and outputs (the state stays)."""
+DOES_NOT_FIT = (FrameError, ConfigError)
+"""What check_fits raises: parameters that name frames the model lacks, or thresholds that do
+not fit its mass."""
 MAX_STREAMS = 32
 """Joint-state streams (distinct name lists) whose stamps are remembered."""
 
@@ -141,7 +145,7 @@ class InputProcessor:
         return state.base_known
 
     def use_model(self, model: RobotModel) -> None:
-        """Take a new model: new state and outputs; FrameError if the parameters do not fit."""
+        """Take a new model: new state and outputs; DoesNotFit if the parameters do not fit."""
         if self.encoder is not None:
             self.encoder.retire()
         self.model, self.state, self.estimator, self.encoder = model, None, None, None
@@ -150,8 +154,8 @@ class InputProcessor:
         self.pending = None
         self._streams, self._last_stream = {}, (None, None)
         try:
-            check_frames(model, self.config)
-        except FrameError as error:
+            check_fits(model, self.config)
+        except DOES_NOT_FIT as error:
             self.model_problem = str(error)
             raise
         self.state = RobotState(model, self.config.base_frame or None)
@@ -170,7 +174,7 @@ class InputProcessor:
         if self.state is None:
             try:
                 self.use_model(self.model)
-            except FrameError as error:
+            except DOES_NOT_FIT as error:
                 self.log.error(f'model "{self.model.name}" does not fit the parameters: {error}')
             return
         if 'base_frame' in changed:
@@ -181,7 +185,7 @@ class InputProcessor:
 
     def _build_outputs(self) -> None:
         config, old = self.config, self.encoder
-        self.estimator = estimator = Estimator(self.model, config)
+        self.estimator = estimator = Estimator(self.model, config, self.estimator)
         self.encoder = OutputEncoder(estimator, self.sink, config)
         stance = estimator.stance
         if stance.reads_efforts != self.joint_reader.with_efforts:
@@ -202,7 +206,7 @@ class InputProcessor:
             return
         try:
             self.use_model(model)
-        except FrameError as error:
+        except DOES_NOT_FIT as error:
             self.log.error(f'model "{model.name}" does not fit the parameters: {error}')
 
     def refuse_description(self, reason: str) -> None:
@@ -437,6 +441,12 @@ class InputProcessor:
             config.contact_frames, config.contact_detection.value, stance.measures_forces,
             stance.force_on, stance.force_off, stance.stale_count, estimator.contacts.slips,
             states, None if forces is None else tuple(forces.tolist()), norms, margin)
+
+
+def check_fits(model: RobotModel, config: Config) -> None:
+    """Raise FrameError or ConfigError where the parameters do not fit the model."""
+    check_frames(model, config)
+    check_thresholds(model, config)
 
 
 def check_frames(model: RobotModel, config: Config) -> None:

@@ -15,16 +15,44 @@ from typing import Callable, Optional
 import numpy as np
 import pinocchio as pin
 
-from wbk_ros.core import ContactDetection, Kinematics, NonFiniteError, RobotModel, RobotState
+from wbk_ros.core import (
+    ConfigError,
+    ContactDetection,
+    Kinematics,
+    NonFiniteError,
+    RobotModel,
+    RobotState,
+)
 from wbk_ros.core.contacts import (
     default_thresholds,
     forces_from_efforts,
     IN_CONTACT,
     StanceTrigger,
-    UNKNOWN,
 )
 from wbk_ros.pipeline.config import Config
 from wbk_ros.wire.inputs import WrenchReader
+
+
+def thresholds(model: RobotModel, config: Config) -> tuple:
+    """
+    Return the (on, off) trigger thresholds [N] in use: explicit, or derived from the mass.
+
+    ConfigError where the pair, derived values included, leaves no hysteresis (off >= on), or
+    where a threshold left at 0 cannot be derived (a model without mass).
+    """
+    count = len(config.contact_frames)
+    mass = pin.computeTotalMass(model.pin_model)
+    on, off = config.contact_force_on, config.contact_force_off
+    if not (on and off) and not mass > 0:
+        raise ConfigError(f'model "{model.name}" has no mass (no <inertial> in its URDF): set '
+                          'contact_force_on and contact_force_off explicitly')
+    derived_on, derived_off = default_thresholds(mass, count)
+    if (off or derived_off) >= (on or derived_on):
+        on_text = f'{on:g} N' if on else f'derived {derived_on:.1f} N'
+        off_text = f'{off:g} N' if off else f'derived {derived_off:.1f} N'
+        raise ConfigError(f'parameter "contact_force_off" ({off_text}) must be below '
+                          f'"contact_force_on" ({on_text}) for model "{model.name}"')
+    return on or derived_on, off or derived_off
 
 
 class StanceSource:
@@ -54,12 +82,17 @@ class StanceSource:
     def forget(self) -> None:
         """Time ran back: what was held is no evidence any more."""
 
+    def retune(self, config: Config) -> None:
+        """Take new thresholds and timeouts, keeping each contact's state."""
+
 
 class FixedStance(StanceSource):
     """Every contact frame is in contact, always."""
 
-    def __init__(self, count: int):
+    def __init__(self, model: RobotModel, config: Config):
+        count = len(config.contact_frames)
         super().__init__(count, np.full(count, IN_CONTACT, dtype=np.uint8))
+        self.model, self.frames = model, tuple(config.contact_frames)
         self._all_in_contact = (IN_CONTACT,) * count
 
     def judge(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> tuple:
@@ -73,13 +106,12 @@ class ForceStance(StanceSource):
     measures_forces = True
 
     def __init__(self, model: RobotModel, config: Config):
-        count = len(config.contact_frames)
-        derived_on, derived_off = default_thresholds(pin.computeTotalMass(model.pin_model), count)
-        self.trigger = StanceTrigger(count, config.contact_force_on or derived_on,
-                                     config.contact_force_off or derived_off)
-        super().__init__(count, self.trigger.states)
+        self.model = model
+        self.trigger = StanceTrigger(len(config.contact_frames), *thresholds(model, config))
+        super().__init__(len(config.contact_frames), self.trigger.states)
+        self.frames = tuple(config.contact_frames)
         self.force_on, self.force_off = self.trigger.force_on, self.trigger.force_off
-        self.normal_forces = np.full(count, math.nan)
+        self.normal_forces = np.full(self.count, math.nan)
 
     def judge(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> tuple:
         """Update the forces, then the trigger."""
@@ -90,8 +122,14 @@ class ForceStance(StanceSource):
         raise NotImplementedError
 
     def forget(self) -> None:
-        """Every contact is unknown until a new force comes."""
-        self.trigger.states[:] = UNKNOWN
+        """Every contact is unknown until a new force comes, with no state to resume."""
+        self.trigger.forget()
+
+    def retune(self, config: Config) -> None:
+        """Apply the thresholds to the next force; each contact keeps its state."""
+        trigger = self.trigger
+        trigger.force_on, trigger.force_off = self.force_on, self.force_off = thresholds(
+            self.model, config)
 
 
 @dataclass
@@ -110,8 +148,6 @@ class WrenchStance(ForceStance):
 
     def __init__(self, model: RobotModel, config: Config):
         super().__init__(model, config)
-        self.model = model
-        self.frames = tuple(config.contact_frames)
         self.stale_count = 0
         """Wrenches that went stale (older than odom_timeout against the joint state)."""
         self._stale_after_ns = int(config.odom_timeout * 1e9)
@@ -159,6 +195,11 @@ class WrenchStance(ForceStance):
         self._wrenches = [None] * self.count
         super().forget()
 
+    def retune(self, config: Config) -> None:
+        """Take new thresholds and staleness; held wrenches and states stay."""
+        super().retune(config)
+        self._stale_after_ns = int(config.odom_timeout * 1e9)
+
 
 class EffortStance(ForceStance):
     """Stance from contact forces that explain the joint efforts quasi-statically."""
@@ -167,6 +208,11 @@ class EffortStance(ForceStance):
 
     def __init__(self, model: RobotModel, config: Config):
         super().__init__(model, config)
+        self._rows = config.contact_model.rows
+
+    def retune(self, config: Config) -> None:
+        """Take new thresholds and contact model; states stay."""
+        super().retune(config)
         self._rows = config.contact_model.rows
 
     def _forces(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> list:
@@ -179,12 +225,28 @@ class EffortStance(ForceStance):
         return forces.tolist()
 
 
+def check_thresholds(model: RobotModel, config: Config) -> None:
+    """Raise ConfigError where the detection judges forces and its thresholds do not fit."""
+    if STRATEGIES.get(config.contact_detection) is not None and config.contact_frames:
+        thresholds(model, config)
+
+
 STRATEGIES = {ContactDetection.WRENCH: WrenchStance, ContactDetection.EFFORT: EffortStance}
 
 
-def stance_source(model: RobotModel, config: Config) -> StanceSource:
-    """Return the strategy `contact_detection` names, for the configured contact frames."""
-    strategy = STRATEGIES.get(config.contact_detection)
-    if strategy is None:
-        return FixedStance(len(config.contact_frames))
+def stance_source(model: RobotModel, config: Config,
+                  previous: Optional[StanceSource] = None) -> StanceSource:
+    """
+    Return the strategy `contact_detection` names, for the configured contact frames.
+
+    `previous`, the source of the configuration before, is kept (retuned) where the model, the
+    contact frames and the detection are the same: a threshold change keeps every state.
+    """
+    strategy = STRATEGIES.get(config.contact_detection, FixedStance)
+    if (previous is not None and type(previous) is strategy and previous.model is model
+            and previous.frames == tuple(config.contact_frames)):
+        previous.retune(config)
+        return previous
+    if strategy is FixedStance:
+        return FixedStance(model, config)
     return strategy(model, config)
