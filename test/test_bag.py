@@ -39,7 +39,8 @@ PARAMS = """/**:
 
 def output_types(contacts, tasks=()) -> dict:
     """Map the node's output topics to their message types (opt-in ones with `tasks`)."""
-    opened = [*outputs.FIXED_OUTPUTS, *map(outputs.contact_twist, contacts)]
+    opened = [*outputs.FIXED_OUTPUTS, *outputs.COM_OUTPUTS,
+              *map(outputs.contact_twist, contacts)]
     if tasks:
         opened += [outputs.LEG_ODOMETRY, outputs.TASK_JACOBIAN, outputs.CONTACT_DRIFT,
                    outputs.TASK_DRIFT, outputs.ANGULAR_MOMENTUM,

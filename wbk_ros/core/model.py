@@ -76,6 +76,8 @@ class RobotModel:
         self._classify_joints(joint_types or {})
         self.joint_names: tuple = tuple(self.joint_slots)
         """Movable joints that JointState must provide (mimic joints excluded), model order."""
+        self.mass: float = pin.computeTotalMass(pin_model)
+        """Total mass [kg] from the URDF's <inertial> tags; 0 where it has none (no CoM)."""
 
     @classmethod
     def from_xml(cls, xml: str, floating_base: bool = True) -> 'RobotModel':

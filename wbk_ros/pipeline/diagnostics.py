@@ -76,6 +76,9 @@ def _model(snapshot: ProcessorSnapshot) -> Status:
               'mimic joints': f'{len(model.mimic_joint_names)} '
                               f'({"driven here" if model.coupling else "by Pinocchio"})',
               'published links': snapshot.published_links,
+              'mass [kg]': f'{model.mass:.3f}',
+              'CoM': ('published' if model.mass > 0
+                      else 'not published: the model has no mass (no <inertial> in its URDF)'),
               'descriptions refused': snapshot.health.events['description_rejected']}
     if snapshot.model_problem:
         return Status(ERROR, snapshot.model_problem, values)

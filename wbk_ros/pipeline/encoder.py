@@ -57,9 +57,13 @@ class OutputEncoder:
         self.twist_frames = (kinematics.contact_frames if local else (None,) * contacts)
         """Header frame_id of each contact twist; None means the world frame."""
         self.twist_outputs = [outputs.contact_twist(frame) for frame in kinematics.contact_frames]
-        send = {output: sink.add(output) for output in outputs.FIXED_OUTPUTS}
-        self._send_poses, self._send_com = send[outputs.LINK_POSES], send[outputs.COM]
-        self._send_com_velocity = send[outputs.COM_VELOCITY]
+        self.with_com = kinematics.model.mass > 0
+        """The model has mass: the CoM outputs are sent."""
+        com_outputs = outputs.COM_OUTPUTS if self.with_com else ()
+        send = {output: sink.add(output) for output in (*outputs.FIXED_OUTPUTS, *com_outputs)}
+        self._send_poses = send[outputs.LINK_POSES]
+        self._send_com, self._send_com_velocity = (send.get(output) for output in
+                                                   outputs.COM_OUTPUTS)
         self._send_residual = send[outputs.CONTACT_RESIDUAL]
         self._send_jacobian = send[outputs.CONTACT_JACOBIAN]
         """Senders bound once: an Output key hashes its fields on every lookup."""
@@ -68,7 +72,7 @@ class OutputEncoder:
             conversions.labelled_array(('contact',), (contacts,), UInt8MultiArray),
             conversions.fill_bytes, (contacts,))
         self._send_states = send[outputs.CONTACT_STATES]
-        self.optional_outputs = self._contact_outputs(sink, contacts)
+        self.optional_outputs = [*com_outputs, *self._contact_outputs(sink, contacts)]
         """Outputs only some settings have; retired when a successor has them no more."""
         self.controller = self.markers = None
         """Task, drift and momentum outputs, and the markers: None unless asked for."""
@@ -77,7 +81,7 @@ class OutputEncoder:
                                                 config.publish_drift, config.publish_momentum)
             self.optional_outputs += self.controller.opened
         if config.markers_rate > 0:
-            self.markers = MarkerOutput(sink, config.markers_rate, kinematics)
+            self.markers = MarkerOutput(sink, config.markers_rate, kinematics, self.with_com)
             self.optional_outputs.append(outputs.MARKERS)
         self._residual_values = self.residual.values.reshape(-1)
         self._world_frame: Optional[str] = None
@@ -111,11 +115,13 @@ class OutputEncoder:
                 self._frame_outputs(world_frame)
             k = result.kinematics
             stamp_messages(self._stamped, *result.stamp)
-            poses, com = self._framed_poses, self._framed_com
+            poses = self._framed_poses
             k.write_link_poses(poses.values)
             self._send_poses(poses.buffer)
-            com.values[:] = k.com()
-            self._send_com(com.buffer)
+            if self.with_com:
+                com = self._framed_com
+                com.values[:] = k.com()
+                self._send_com(com.buffer)
             if self.with_jacobian:
                 self.jacobian.values[:] = k.contact_jacobian()
                 self._send_jacobian(self.jacobian.buffer)
@@ -145,9 +151,10 @@ class OutputEncoder:
         self._send_leg(message.buffer)
 
     def _send_velocities(self, k) -> None:
-        velocity = self._framed_com_velocity
-        velocity.values[:] = k.com_velocity()
-        self._send_com_velocity(velocity.buffer)
+        if self.with_com:
+            velocity = self._framed_com_velocity
+            velocity.values[:] = k.com_velocity()
+            self._send_com_velocity(velocity.buffer)
         self._residual_values[:] = k.contact_residual()
         self._send_residual(self.residual.buffer)
         for message, send_twist, twist in zip(self._framed_twists, self.send_twists,

@@ -70,8 +70,10 @@ class MarkerOutput:
     into it, and the first send of a set-up sends a copy that starts with DELETEALL.
     """
 
-    def __init__(self, sink, rate: float, kinematics: WholeBodyKinematics):
+    def __init__(self, sink, rate: float, kinematics: WholeBodyKinematics, with_com: bool = True):
         self._send = sink.add(outputs.MARKERS)
+        self._with_com = with_com
+        """The model has mass: without, the CoM and its projection are deleted, not drawn."""
         self._period_ns = int(round(1e9 / rate))
         count, tasks = len(kinematics.contact_frames), len(kinematics.task_frames)
         self._specs = [
@@ -113,10 +115,15 @@ class MarkerOutput:
     def _fill(self, slots: list, result: UpdateResult) -> None:
         k, states, slipping = result.kinematics, result.contact_states, result.slipping
         positions = k.contact_positions()
-        com, polygon = k.com(), slots[2]
+        polygon = slots[2]
         support = support_of(positions, states)
-        slots[0].position[:] = com
-        slots[1].position[:] = (com[0], com[1], support.ground_z)
+        if self._with_com:
+            com = k.com()
+            slots[0].position[:] = com
+            slots[1].position[:] = (com[0], com[1], support.ground_z)
+        else:
+            slots[0].set_action(Marker.DELETE)
+            slots[1].set_action(Marker.DELETE)
         corners = len(support.polygon)
         polygon.set_action(Marker.ADD if corners else Marker.DELETE)
         if corners:

@@ -56,9 +56,10 @@ ANGULAR_MOMENTUM = Output('~/angular_momentum', Vector3Stamped)
 CENTROIDAL_MOMENTUM_MATRIX = Output('~/centroidal_momentum_matrix', Float64MultiArray)
 MARKERS = Output('~/markers', MarkerArray)
 DIAGNOSTICS = Output('/diagnostics', DiagnosticArray)
-FIXED_OUTPUTS = (LINK_POSES, LINK_NAMES, CONTACT_RESIDUAL, CONTACT_JACOBIAN, COM, COM_VELOCITY,
-                 CONTACT_STATES)
+FIXED_OUTPUTS = (LINK_POSES, LINK_NAMES, CONTACT_RESIDUAL, CONTACT_JACOBIAN, CONTACT_STATES)
 """Outputs every model has, in the order they are opened."""
+COM_OUTPUTS = (COM, COM_VELOCITY)
+"""Outputs of a model with mass (a URDF without <inertial> has no centre of mass)."""
 
 
 def contact_twist(frame: str) -> Output:

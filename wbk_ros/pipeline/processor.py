@@ -47,6 +47,7 @@ KINEMATICS_PARAMETERS = frozenset((
 DOES_NOT_FIT = (FrameError, ConfigError)
 """What check_fits raises: parameters that name frames the model lacks, or thresholds that do
 not fit its mass."""
+NO_MASS = 'no CoM: the model has no mass'
 MAX_STREAMS = 32
 """Joint-state streams (distinct name lists) whose stamps are remembered."""
 
@@ -159,6 +160,9 @@ class InputProcessor:
             self.model_problem = str(error)
             raise
         self.state = RobotState(model, self.config.base_frame or None)
+        if not model.mass > 0:
+            self.log.warning(f'model "{model.name}" has no mass (no <inertial> in its URDF): '
+                             'the CoM is not published')
         self._build_outputs()
         self.log.info(f'model "{model.name}": nq={model.nq} nv={model.nv} '
                       f'{len(self.estimator.kinematics.link_names)} links, '
@@ -431,7 +435,8 @@ class InputProcessor:
                 if k.has_velocity:
                     norms = tuple(np.linalg.norm(
                         k.contact_residual().reshape(len(states), -1), axis=1).tolist())
-                margin = support_of(k.contact_positions(), states).margin(k.com()[:2])
+                margin = (support_of(k.contact_positions(), states).margin(k.com()[:2])
+                          if self.model.mass > 0 else NO_MASS)
                 if margin is None:
                     margin = 'no contact in contact'
         except StaleKinematicsError:

@@ -41,7 +41,7 @@ def thresholds(model: RobotModel, config: Config) -> tuple:
     where a threshold left at 0 cannot be derived (a model without mass).
     """
     count = len(config.contact_frames)
-    mass = pin.computeTotalMass(model.pin_model)
+    mass = model.mass
     on, off = config.contact_force_on, config.contact_force_off
     if not (on and off) and not mass > 0:
         raise ConfigError(f'model "{model.name}" has no mass (no <inertial> in its URDF): set '
