@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import enum
 import os
 import tempfile
-from typing import Optional
+from typing import Optional, Sequence
 from xml.etree import ElementTree
 
 import numpy as np
@@ -103,6 +103,26 @@ class RobotModel:
     def from_file(cls, path: 'str | os.PathLike', floating_base: bool = True) -> 'RobotModel':
         """Build the model of a URDF file (decoded as its XML declaration says)."""
         return cls.from_xml(read_description_file(path), floating_base)
+
+    def joints_moving(self, frame_names: Sequence[str]) -> tuple:
+        """
+        Return the movable joints whose motion moves any of these frames: their chains.
+
+        Read off the frames' Jacobians at a generic configuration: a joint that is no ancestor of
+        a frame has an exactly zero column; an ancestor's column is never zero (its axis).
+        """
+        data = self.pin_model.createData()
+        rng = np.random.default_rng(0)
+        q = self.integrate(self.neutral(), rng.uniform(-0.5, 0.5, self.nv))
+        pin.computeJointJacobians(self.pin_model, data, self.full_configuration(q))
+        moved = np.zeros(self.nv, dtype=bool)
+        for name in frame_names:
+            jacobian = pin.getFrameJacobian(self.pin_model, data, self.frame_id(name),
+                                            pin.ReferenceFrame.LOCAL)
+            if self.coupling is not None:
+                jacobian = jacobian.dot(self.coupling.fold)
+            moved |= np.any(jacobian != 0, axis=0)
+        return tuple(name for name, slot in self.joint_slots.items() if moved[slot.idx_v])
 
     @property
     def nq(self) -> int:

@@ -138,6 +138,18 @@ class RobotState:
         """Every movable joint's latest input carried an effort."""
         return self._efforts_complete
 
+    def slots_of(self, names) -> np.ndarray:
+        """Return the slot indices of movable joints by name (for the effort queries)."""
+        return np.array([self._slot_index[name] for name in names], dtype=np.intp)
+
+    def efforts_known(self, slots: np.ndarray) -> bool:
+        """Tell whether the latest input of every joint in `slots` carried an effort."""
+        return self._efforts_complete or bool(self._effort_known[slots].all())
+
+    def joints_without_effort(self, slots: np.ndarray) -> tuple:
+        """Return the joints of `slots` whose latest input carried no effort."""
+        return tuple(self._slot_names[i] for i in slots if not self._effort_known[i])
+
     @property
     def base_from_root(self) -> Optional[np.ndarray]:
         """Return the twist transform (6 x 6) from root joint to `base_frame`; None if the same."""

@@ -140,20 +140,28 @@ def _contacts(snapshot: ProcessorSnapshot) -> Status:
     if margin is not None:
         values['CoM to support polygon edge [m]'] = (
             margin if isinstance(margin, str) else f'{margin:.3f}')
+    unknown = '; '.join(f'{frame}: {why}' for frame, why in contacts.unknown)
+    if unknown:
+        values['unknown'] = unknown
     norms = contacts.residual_norms
     if norms is None:
         lacking = snapshot.joints_without_velocity
         reason = (f'no velocity for {len(lacking)} joints: {" ".join(lacking)}' if lacking
                   else 'no base twist')
         values['frames'] = ' '.join(contacts.frames)
+        if unknown:
+            return Status(WARN, f'unknown: {unknown}; residuals not published: {reason}',
+                          values)
         return Status(OK, f'residuals not published: {reason}', values)
     values.update({f'{frame} |J_c v| [m/s]': f'{norm:.3g}'
                    for frame, norm in zip(contacts.frames, norms)})
     slipping = [frame for frame, norm, state in zip(contacts.frames, norms, contacts.states)
                 if norm > config.slip_threshold and state == IN_CONTACT]
     if slipping:
-        return Status(WARN, 'in contact and above slip_threshold: ' + ' '.join(slipping),
-                      values)
+        return Status(WARN, 'in contact and above slip_threshold: ' + ' '.join(slipping)
+                      + (f'; unknown: {unknown}' if unknown else ''), values)
+    if unknown:
+        return Status(WARN, f'unknown: {unknown}', values)
     standing = sum(1 for state in contacts.states if state == IN_CONTACT)
     return Status(OK, f'{standing} of {len(contacts.frames)} in contact, none slips', values)
 

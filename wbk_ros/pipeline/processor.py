@@ -25,6 +25,7 @@ from wbk_ros.core import (
     StaleKinematicsError,
     StateError,
 )
+from wbk_ros.core.contacts import UNKNOWN
 from wbk_ros.pipeline.config import Config
 from wbk_ros.pipeline.encoder import OutputEncoder
 from wbk_ros.pipeline.estimator import Estimator
@@ -442,10 +443,13 @@ class InputProcessor:
         except StaleKinematicsError:
             pass
         forces = stance.normal_forces
+        unknown = tuple((frame, stance.unknown_reason(i, self.state, self.last_joint_stamp_ns))
+                        for i, (frame, contact) in enumerate(zip(config.contact_frames, states))
+                        if contact == UNKNOWN)
         return ContactsSnapshot(
             config.contact_frames, config.contact_detection.value, stance.measures_forces,
             stance.force_on, stance.force_off, stance.stale_count, estimator.contacts.slips,
-            states, None if forces is None else tuple(forces.tolist()), norms, margin)
+            states, None if forces is None else tuple(forces.tolist()), unknown, norms, margin)
 
 
 def check_fits(model: RobotModel, config: Config) -> None:

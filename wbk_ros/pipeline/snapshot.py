@@ -26,6 +26,8 @@ class ContactsSnapshot:
     states: tuple
     """Per contact: 1 in contact, 0 not, 2 unknown."""
     normal_forces: Optional[tuple]
+    unknown: tuple
+    """(frame, why) of each contact whose state is unknown."""
     residual_norms: Optional[tuple]
     """|J_c v| per contact at the last update; None when it had no velocities."""
     support_margin: 'float | str | None'

@@ -13,15 +13,16 @@ import math
 from typing import Callable, Optional
 
 import numpy as np
-import pinocchio as pin
 
 from wbk_ros.core import (
     ConfigError,
     ContactDetection,
+    FrameError,
     Kinematics,
     NonFiniteError,
     RobotModel,
     RobotState,
+    StateError,
 )
 from wbk_ros.core.contacts import (
     default_thresholds,
@@ -81,6 +82,10 @@ class StanceSource:
 
     def forget(self) -> None:
         """Time ran back: what was held is no evidence any more."""
+
+    def unknown_reason(self, i: int, state: RobotState, joint_stamp_ns: Optional[int]) -> str:
+        """Say why contact i is unknown now (for diagnostics)."""
+        return 'unknown'
 
     def retune(self, config: Config) -> None:
         """Take new thresholds and timeouts, keeping each contact's state."""
@@ -154,7 +159,11 @@ class WrenchStance(ForceStance):
         self._index = {frame: i for i, frame in enumerate(self.frames)}
         self._readers = [WrenchReader() for _ in self.frames]
         self._wrenches: list = [None] * self.count
-        self._frame_ids: dict = {}
+        self._refused: list = [None] * self.count
+        """The reason the last wrench of each contact was refused; None once one is good."""
+        self._frame_ids: dict = {'': None}
+        """Wrench frame_id -> Pinocchio frame; '' means the contact frame itself."""
+        self._contact_ids = [model.frame_id(frame, 'contact frame') for frame in self.frames]
 
     def take_wrench(self, frame: str, data: bytes, clock_ns: Callable[[], int]) -> None:
         """
@@ -167,21 +176,35 @@ class WrenchStance(ForceStance):
         if i is None:
             return
         self._wrenches[i] = None
-        msg = self._readers[i].read(data)
-        if not all(map(math.isfinite, msg.force)):
-            raise NonFiniteError(f'wrench for contact "{frame}" contains NaN or Inf')
-        frame_id = self._frame_ids.get(msg.frame_id)
-        if frame_id is None:
-            frame_id = self._frame_ids[msg.frame_id] = self.model.frame_id(
-                msg.frame_id, 'wrench frame')
+        try:
+            msg = self._readers[i].read(data)
+            if not all(map(math.isfinite, msg.force)):
+                raise NonFiniteError(f'wrench for contact "{frame}" contains NaN or Inf')
+            frame_id = self._frame_id(msg.frame_id, i)
+        except FrameError:
+            self._refused[i] = 'wrench_unknown_frame'
+            raise
+        except StateError as error:
+            self._refused[i] = f'wrench_{error.reason}'
+            raise
         stamp_ns = msg.sec * 1_000_000_000 + msg.nanosec or clock_ns()
+        self._refused[i] = None
         self._wrenches[i] = _HeldWrench(frame_id, np.array(msg.force), stamp_ns)
+
+    def _frame_id(self, frame_id: str, i: int) -> int:
+        """Return the model frame of a wrench's frame_id ('' is the contact frame)."""
+        if frame_id in self._frame_ids:
+            found = self._frame_ids[frame_id]
+            return self._contact_ids[i] if found is None else found
+        found = self._frame_ids[frame_id] = self.model.frame_id(frame_id, 'wrench frame')
+        return found
 
     def _forces(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> list:
         forces = self.normal_forces
         oldest = joint_stamp_ns - self._stale_after_ns
+        newest = joint_stamp_ns + self._stale_after_ns
         for i, held in enumerate(self._wrenches):
-            if held is not None and held.stamp_ns < oldest:
+            if held is not None and not oldest <= held.stamp_ns <= newest:
                 if not held.stale:
                     held.stale = True
                     self.stale_count += 1
@@ -194,6 +217,18 @@ class WrenchStance(ForceStance):
         """Drop the held wrenches: their contacts are unknown until new ones."""
         self._wrenches = [None] * self.count
         super().forget()
+
+    def unknown_reason(self, i: int, state: RobotState, joint_stamp_ns: Optional[int]) -> str:
+        """Say why contact i has no usable wrench."""
+        held = self._wrenches[i]
+        if self._refused[i] is not None:
+            return f'wrench refused ({self._refused[i]})'
+        if held is None or joint_stamp_ns is None:
+            return 'no wrench'
+        age = (joint_stamp_ns - held.stamp_ns) * 1e-9
+        if age < 0:
+            return f'wrench {-age:.3f} s newer than the joint state'
+        return f'no wrench for {age:.3f} s'
 
     def retune(self, config: Config) -> None:
         """Take new thresholds and staleness; held wrenches and states stay."""
@@ -209,6 +244,21 @@ class EffortStance(ForceStance):
     def __init__(self, model: RobotModel, config: Config):
         super().__init__(model, config)
         self._rows = config.contact_model.rows
+        self.chain_joints = model.joints_moving(self.frames)
+        """The joints whose efforts the forces need: those that move some contact frame."""
+        self._chain_slots = None
+
+    def unknown_reason(self, i: int, state: RobotState, joint_stamp_ns: Optional[int]) -> str:
+        """Name the joints of the contact chains whose latest input carried no effort."""
+        missing = state.joints_without_effort(self._slots(state))
+        if not missing:
+            return 'no joint state with efforts yet'
+        return f'no effort for {len(missing)} joints: {" ".join(missing)}'
+
+    def _slots(self, state: RobotState):
+        if self._chain_slots is None:
+            self._chain_slots = state.slots_of(self.chain_joints)
+        return self._chain_slots
 
     def retune(self, config: Config) -> None:
         """Take new thresholds and contact model; states stay."""
@@ -217,7 +267,7 @@ class EffortStance(ForceStance):
 
     def _forces(self, k: Kinematics, state: RobotState, joint_stamp_ns: int) -> list:
         forces = self.normal_forces
-        if not state.efforts_complete or not self.count:
+        if not self.count or not state.efforts_known(self._slots(state)):
             forces[:] = math.nan
             return [None] * self.count
         forces_from_efforts(k.stacked_aligned_contact_jacobian(), self._rows,
