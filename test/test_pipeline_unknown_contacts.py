@@ -20,7 +20,7 @@ from test_pipeline_contacts import (
 )
 from wbk_ros.core import RobotModel
 from wbk_ros.core.contacts import IN_CONTACT, NOT_IN_CONTACT, UNKNOWN
-from wbk_ros.pipeline.diagnostics import take_snapshot, WARN
+from wbk_ros.pipeline.diagnostics import STALE, take_snapshot, WARN
 
 DEMO = RobotModel.from_file(DEMO_URDF)
 
@@ -104,3 +104,36 @@ def test_a_wrench_with_an_empty_frame_id_is_in_its_contact_frame():
     feed(p, DEMO, DEMO.neutral(), np.zeros(DEMO.nv), at=1.0)
     assert states(sink) == [IN_CONTACT, IN_CONTACT]
     assert forces(sink)[0] == pytest.approx(forces(sink)[1], rel=1e-12)
+
+
+def test_refused_joint_states_are_named_first_and_what_needs_updates_goes_stale(talos):
+    p, sink = processor(talos, contact_frames=list(TALOS_FEET), contact_model='surface',
+                        contact_detection='effort', odom_timeout=0.1)
+    q, v = standing(talos, np.random.default_rng(6))
+    tau = efforts_for(talos, q, v, TALOS_FEET, np.zeros((2, 6)), 6)
+    names, positions, velocities = joint_values(talos, q, v)
+    efforts = [float(tau[talos.joint_slots[name].idx_v]) for name in names]
+    p.on_odometry(serialize_message(odometry(q[:7], v[:6], 'base_link', 1.0)), 0)
+
+    def joints(at, receipt_s, arm_effort=None):
+        values = list(efforts)
+        if arm_effort is not None:
+            values[names.index('arm_left_1_joint')] = arm_effort
+        msg = JointState(name=names, position=positions, velocity=velocities, effort=values)
+        msg.header.stamp = stamp(at)
+        p.on_joint_state(serialize_message(msg), int(receipt_s * 1e9))
+
+    joints(1.0, 1.0)
+    assert take_snapshot(p, 1.0, now_ns=int(1.05e9)).contacts.level != STALE
+    for i in range(1, 40):
+        joints(1.0 + 0.01 * i, 1.0 + 0.01 * i, float('nan'))
+    snapshot = take_snapshot(p, 1.0, now_ns=int(1.4e9))
+    assert snapshot.inputs.level == WARN
+    assert snapshot.inputs.message.startswith('joint states refused: non_finite'), \
+        snapshot.inputs.message
+    assert snapshot.contacts.level == STALE and snapshot.compute.level == STALE
+    assert 'no update for 0.400 s' in snapshot.contacts.message
+    p.on_odometry(serialize_message(odometry(q[:7], v[:6], 'base_link', 1.5)), int(1.5e9))
+    joints(1.5, 1.5)
+    snapshot = take_snapshot(p, 1.0, now_ns=int(1.51e9))
+    assert snapshot.contacts.level != STALE and snapshot.inputs.level != WARN

@@ -18,7 +18,8 @@ from wbk_ros.core.contacts import IN_CONTACT, STATE_NAMES
 from wbk_ros.pipeline.processor import InputProcessor
 from wbk_ros.pipeline.snapshot import ProcessorSnapshot
 
-OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
+OK, WARN, ERROR, STALE = (DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR,
+                          DiagnosticStatus.STALE)
 RATE_SHORTFALL = 0.95
 """Inputs WARN when the joint-state rate taken is below this share of the rate sent."""
 
@@ -49,8 +50,29 @@ def take_snapshot(processor: InputProcessor, period_s: float,
     now_ns = time.monotonic_ns() if now_ns is None else now_ns
     snapshot = processor.snapshot()
     model = snapshot.model
+    stale = _no_update(snapshot, now_ns)
     return HealthSnapshot(_model(snapshot), _inputs(snapshot, period_s, now_ns),
-                          _contacts(snapshot), _compute(snapshot), model.name if model else '')
+                          stale or _contacts(snapshot), stale or _compute(snapshot),
+                          model.name if model else '')
+
+
+def _no_update(snapshot: ProcessorSnapshot, now_ns: int) -> Optional[Status]:
+    """
+    Return the STALE status of what depends on updates, when none ran for odom_timeout.
+
+    Only while joint states keep coming: before the first one nothing is stale, and silence
+    is the inputs' WARN.
+    """
+    health, config = snapshot.health, snapshot.config
+    last, received = snapshot.last_update_ns, health.joint_states.last_receipt_ns
+    if snapshot.model_problem or not health.joint_states.total:
+        return None
+    if last is not None and (received <= last or now_ns - last <= config.odom_timeout * 1e9):
+        return None
+    since = 'yet' if last is None else f'for {(now_ns - last) * 1e-9:.3f} s'
+    why = (f'joint states refused: {snapshot.joint_states_refused}'
+           if snapshot.joint_states_refused else '; '.join(snapshot.awaiting) or 'no update')
+    return Status(STALE, f'no update {since}: {why}', {})
 
 
 def diagnostics_message(snapshot: HealthSnapshot, node_name: str, stamp) -> DiagnosticArray:
@@ -109,6 +131,10 @@ def _inputs(snapshot: ProcessorSnapshot, period_s: float, now_ns: int) -> Status
     pairing = snapshot.odometry_age_s
     if pairing is not None:
         values['odom age vs joint state [s]'] = f'{pairing:.3f}'
+    refused = snapshot.joint_states_refused
+    if refused:
+        count = health.rejected[refused]
+        return Status(WARN, f'joint states refused: {refused} ({count} since start)', values)
     if awaited:
         return Status(WARN, 'awaiting ' + '; '.join(awaited), values)
     if sent > 0 and taken < RATE_SHORTFALL * sent:

@@ -121,6 +121,10 @@ class InputProcessor:
         """Steady-clock (or log) time of the last joint state: what caps the markers' rate."""
         self.last_result: Optional[UpdateResult] = None
         """The last update with the base known."""
+        self.last_update_ns: Optional[int] = None
+        """Receipt time (steady clock, or log time) of the joint state of the last update."""
+        self.last_joint_refusal: Optional[tuple] = None
+        """(reason, receipt time) of the last joint state refused."""
         self.pending: Optional[tuple] = None
         """Stamp (sec, nanosec) of the joint state the next rate tick publishes."""
         self._streams: dict = {}
@@ -269,10 +273,10 @@ class InputProcessor:
                                       msg.efforts if self.joint_reader.with_efforts else None)
         except NoKnownJointsError as error:
             self.health.note_unknown(error.unknown)
-            self._reject(error.reason, f'joint state refused: {error}')
+            self._refuse_joint_state(error, receipt_ns)
             return
         except StateError as error:
-            self._reject(error.reason, f'joint state refused: {error}')
+            self._refuse_joint_state(error, receipt_ns)
             return
         if update.unknown:
             self.health.note_unknown(update.unknown)
@@ -318,6 +322,10 @@ class InputProcessor:
         return (estimator is not None and estimator.legs_without_base
                 and not state.base_known and state.joint_velocities_complete
                 and (state.joints_complete or not self.config.require_all_joints))
+
+    def _refuse_joint_state(self, error: StateError, receipt_ns: int) -> None:
+        self.last_joint_refusal = (error.reason, receipt_ns)
+        self._reject(error.reason, f'joint state refused: {error}')
 
     def _check_stream(self, names: tuple, stamp_ns: int, sequence: Optional[int]) -> None:
         """
@@ -373,6 +381,7 @@ class InputProcessor:
         """Send the outputs of the held state; the driver has set the sink's time (Sink.at)."""
         started = time.perf_counter()
         state = self.state
+        self.last_update_ns = self.receipt_ns
         self.last_result = result = self.estimator.update(state, stamp, self.receipt_ns)
         self.encoder.send(result, self.world_frame, state.base_frame)
         for listener in self.listeners:
@@ -383,6 +392,7 @@ class InputProcessor:
         """Send leg odometry alone, from the joints (no base pose or twist known yet)."""
         started = time.perf_counter()
         state = self.state
+        self.last_update_ns = self.receipt_ns
         result = self.estimator.update_legs_only(state, stamp, self.receipt_ns)
         self.encoder.send(result, self.world_frame, state.base_frame)
         for listener in self.listeners:
@@ -408,7 +418,16 @@ class InputProcessor:
             self.model, self.model_problem, self.config, self.health, self.compute,
             len(estimator.kinematics.link_names) if estimator else 0, self._awaiting(),
             state.joints_without_velocity if state is not None else (),
-            self.odometry_age_s(), self._contacts_snapshot())
+            self.odometry_age_s(), self._refusing(), self.last_update_ns,
+            self._contacts_snapshot())
+
+    def _refusing(self) -> Optional[str]:
+        """Return why joint states are refused, where the last one was and no update came since."""
+        refusal = self.last_joint_refusal
+        if refusal is None or (self.last_update_ns is not None
+                               and refusal[1] < self.last_update_ns):
+            return None
+        return refusal[0]
 
     def _awaiting(self) -> tuple:
         state = self.state

@@ -52,5 +52,9 @@ class ProcessorSnapshot:
     joints_without_velocity: tuple
     odometry_age_s: Optional[float]
     """Joint-state stamp minus the paired odometry stamp [s]; None when not paired."""
+    joint_states_refused: Optional[str]
+    """The reason of the last joint state refused, where no update came after it."""
+    last_update_ns: Optional[int]
+    """Receipt time of the last update's joint state (steady clock; log time in wbk_bag)."""
     contacts: Optional[ContactsSnapshot]
     """None without a configured model or without contact frames."""
