@@ -1,4 +1,4 @@
-# Default parameters of wbk_node (node name "wbk"):
+# Default parameters of wbk_node (node name "wbk"), one per parameter spec:
 #   wbk_node --ros-args --params-file config/wbk.yaml
 wbk:
   ros__parameters:
@@ -16,3 +16,11 @@ wbk:
     slip_threshold: 0.05
     publish_jacobians: false
     require_all_joints: true
+    contact_detection: fixed
+    contact_force_on: 0.0
+    contact_force_off: 0.0
+    publish_leg_odometry: false
+    task_frames: []
+    publish_drift: false
+    publish_momentum: false
+    markers_rate: 30.0

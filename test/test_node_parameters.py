@@ -13,7 +13,7 @@ from rcl_interfaces.srv import GetParameters, SetParameters
 from rclpy.parameter import Parameter
 from support.harness import Harness
 from support.messages import joint_state, odometry
-from support.robots import DEMO_URDF, robot_urdf, SOLO12
+from support.robots import DEMO_URDF, fixture_urdf, robot_urdf, SOLO12
 from wbk_ros.core import RobotModel
 
 WBK_NODE = str(Path(sys.executable).parent / 'wbk_node')
@@ -76,10 +76,24 @@ def test_an_integer_is_taken_for_a_double_and_other_types_refused_naming_the_typ
     assert result.reason == 'parameter "publish_rate" must be a double, got str \'fast\''
 
 
-def test_contact_frames_whose_topics_collide_are_refused_naming_both(demo):
-    result = demo.node.set_parameters([Parameter('contact_frames', value=['l_sole', 'l.sole'])])
+def test_contact_frames_whose_topics_collide_are_refused_naming_both():
+    h = Harness({'urdf_path': str(fixture_urdf('token_collision.urdf'))})
+    try:
+        result = h.node.set_parameters([Parameter('contact_frames', value=['l_sole', 'l.sole'])])
+        assert not result[0].successful
+        assert '"l_sole" and "l.sole" both become topic token "l_sole"' in result[0].reason
+    finally:
+        h.close()
+
+
+@pytest.mark.parametrize('frames, reason', [
+    (['l_sole', 'l_sole'], 'parameter "task_frames" names "l_sole" twice'),
+    (['l.sole', 'l_sole'], 'parameter "task_frames": task frame "l.sole" not found in robot '
+                           'model "wbk_demo_humanoid"')])
+def test_a_duplicate_or_a_missing_frame_is_said_before_any_token_check(demo, frames, reason):
+    result = demo.node.set_parameters([Parameter('task_frames', value=frames)])
     assert not result[0].successful
-    assert '"l_sole" and "l.sole" both become topic token "l_sole"' in result[0].reason
+    assert result[0].reason.startswith(reason), result[0].reason
 
 
 def test_a_description_that_does_not_fit_the_frames_is_refused_and_counted(demo):
@@ -135,7 +149,8 @@ def test_diagnostics_carry_the_fully_qualified_node_name():
 @pytest.mark.parametrize('ros_args, line', [
     (['-p', 'contact_frames:=l_sole'],
      'parameter "contact_frames" must be a string list, got str \'l_sole\''),
-    (['-p', 'contact_frames:=[foot.left-1, foot_left_1]'],
+    (['-p', f'urdf_path:={fixture_urdf("token_collision.urdf")}',
+      '-p', 'contact_frames:=[foot.left-1, foot_left_1]'],
      'parameter "contact_frames": "foot.left-1" and "foot_left_1" both become topic token '
      '"foot_left_1"'),
     (['-p', 'contact_frames:=[l_sole, r_sole]', '-p', 'contact_detection:=wrench',

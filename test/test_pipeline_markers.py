@@ -199,3 +199,13 @@ def test_with_nothing_asked_for_no_controller_output_is_opened():
     assert not any(t.startswith(('~/tasks', '~/task_', '~/contact_drift', '~/angular',
                                  '~/centroidal', '~/markers')) for t in topics)
     assert p.encoder.controller is None and p.encoder.markers is None
+
+
+def test_with_no_contact_in_stance_the_com_projection_goes_with_the_polygon():
+    p, sink = processor(DEMO, contact_frames=SOLES, contact_detection='wrench')
+    q, v = standing_demo()
+    feed(p, DEMO, q, v)
+    markers = {(m.ns, m.id): m for m in arrays(sink)[-1].markers}
+    assert markers[('support_polygon', 0)].action == Marker.DELETE
+    assert markers[('com_projection', 0)].action == Marker.DELETE
+    assert markers[('com', 0)].action == Marker.ADD

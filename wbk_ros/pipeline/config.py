@@ -157,8 +157,8 @@ def config_from_values(values: Mapping[str, Any]) -> Config:
             parse(merged[name])
         except ConfigError as error:
             raise ConfigError(f'parameter "{name}": {error}') from None
-    _check_tokens('contact_frames', merged['contact_frames'])
-    _check_tokens('task_frames', merged['task_frames'])
+    for name in ('contact_frames', 'task_frames'):
+        _check_unique(name, merged[name])
     on, off = merged['contact_force_on'], merged['contact_force_off']
     if on and off and off >= on:
         raise ConfigError(f'parameter "contact_force_off" ({off:g} N) must be below '
@@ -176,8 +176,20 @@ def config_values(config: Config) -> dict:
     return values
 
 
+def _check_unique(parameter: str, frames: tuple) -> None:
+    """Refuse a frame named twice."""
+    for i, frame in enumerate(frames):
+        if frame in frames[:i]:
+            raise ConfigError(f'parameter "{parameter}" names "{frame}" twice')
+
+
+def check_tokens(config: Config) -> None:
+    """Refuse two contact or task frames whose topic tokens collide: they would share a topic."""
+    _check_tokens('contact_frames', config.contact_frames)
+    _check_tokens('task_frames', config.task_frames)
+
+
 def _check_tokens(parameter: str, frames: tuple) -> None:
-    """Refuse two frames whose topic tokens collide: they would share one topic."""
     seen = {}
     for frame in frames:
         token = topic_token(frame)

@@ -117,14 +117,14 @@ class MarkerOutput:
         positions = k.contact_positions()
         polygon = slots[2]
         support = support_of(positions, states)
+        corners = len(support.polygon)
         if self._with_com:
             com = k.com()
             slots[0].position[:] = com
             slots[1].position[:] = (com[0], com[1], support.ground_z)
         else:
             slots[0].set_action(Marker.DELETE)
-            slots[1].set_action(Marker.DELETE)
-        corners = len(support.polygon)
+        slots[1].set_action(Marker.ADD if corners and self._with_com else Marker.DELETE)
         polygon.set_action(Marker.ADD if corners else Marker.DELETE)
         if corners:
             polygon.points[:corners, :2] = support.polygon

@@ -26,7 +26,7 @@ from wbk_ros.core import (
     StateError,
 )
 from wbk_ros.core.contacts import UNKNOWN
-from wbk_ros.pipeline.config import Config
+from wbk_ros.pipeline.config import check_tokens, Config
 from wbk_ros.pipeline.encoder import OutputEncoder
 from wbk_ros.pipeline.estimator import Estimator
 from wbk_ros.pipeline.events import ProcessorListener
@@ -472,8 +472,14 @@ class InputProcessor:
 
 
 def check_fits(model: RobotModel, config: Config) -> None:
-    """Raise FrameError or ConfigError where the parameters do not fit the model."""
+    """
+    Raise FrameError or ConfigError where the parameters do not fit the model.
+
+    A frame the model lacks is said first; then frames whose topic tokens collide; then
+    thresholds that do not fit its mass.
+    """
     check_frames(model, config)
+    check_tokens(config)
     check_thresholds(model, config)
 
 
