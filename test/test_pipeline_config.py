@@ -1,9 +1,9 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """The parameter specs and the defaults file that documents them."""
-import yaml
 from support.robots import PACKAGE_DIR
 from wbk_ros.pipeline.config import SPECS
+import yaml
 
 
 def test_config_wbk_yaml_lists_every_parameter_with_its_default():
