@@ -51,16 +51,26 @@ def test_forces_by_the_helper_equal_eigens_least_squares(talos, rows, monkeypatc
 
 
 @needs_helper
-@pytest.mark.parametrize('rows, angular', [(6, None), (3, np.array([0.1, -0.2, 0.3]))])
-def test_leg_odometry_by_the_helper_equals_eigens(talos, rows, angular, monkeypatch):
-    stacked, _, v = talos_stack(talos, rows, seed=2)
-    helper, eigen = solved_both_ways(monkeypatch, lambda: leg_odometry(stacked, rows, v, angular))
-    assert helper.angular_from_contacts == eigen.angular_from_contacts == (angular is None)
+def test_leg_odometry_by_the_helper_equals_eigens(talos, monkeypatch):
+    stacked, _, v = talos_stack(talos, 6, seed=2)
+    helper, eigen = solved_both_ways(monkeypatch, lambda: leg_odometry(stacked, 6, v))
+    assert helper.angular_from_contacts and eigen.angular_from_contacts
     assert np.allclose(helper.twist, eigen.twist, rtol=1e-9, atol=1e-12)
     assert np.allclose(helper.covariance, eigen.covariance, rtol=1e-9, atol=1e-15)
-    if angular is not None:
-        assert np.all(np.diag(helper.covariance)[3:] == UNMEASURED_VARIANCE)
-        assert np.array_equal(helper.twist[3:], angular)
+
+
+def test_two_point_contacts_borrow_the_rotation_about_their_line_only(talos):
+    stacked, _, v = talos_stack(talos, 3, seed=2)
+    angular = np.array([0.1, -0.2, 0.3])
+    leg = leg_odometry(stacked, 3, v, angular)
+    assert not leg.angular_from_contacts
+    vt = np.linalg.svd(stacked[:, :6])[2]
+    free = vt[-1]
+    fixed = np.linalg.lstsq(stacked[:, :6], -stacked[:, 6:] @ v[6:], rcond=None)[0]
+    assert np.allclose(leg.twist - fixed, free * ((leg.twist - fixed) @ free), atol=1e-9)
+    axis = free[3:] / np.linalg.norm(free[3:])
+    assert leg.twist[3:] @ axis == pytest.approx(angular @ axis, abs=1e-9)
+    assert leg.covariance[3:, 3:] @ axis @ axis == pytest.approx(UNMEASURED_VARIANCE, rel=1e-6)
 
 
 def test_the_fit_is_the_least_squares_of_the_stance_rows(talos, without_helper):

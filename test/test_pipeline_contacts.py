@@ -261,8 +261,7 @@ def test_one_point_contact_takes_the_angular_velocity_from_odometry(solo12):
     msg = leg_odometry(sink)
     assert np.allclose(twist_of(msg), v[:6], atol=1e-9)
     covariance = np.array(msg.twist.covariance).reshape(6, 6)
-    assert np.all(np.diag(covariance)[3:] == UNMEASURED_VARIANCE)
-    assert np.all(np.diag(covariance)[:3] < 1e-3)
+    assert np.allclose(np.diag(covariance)[3:], UNMEASURED_VARIANCE)
 
 
 def test_leg_odometry_in_another_base_frame_and_before_any_odometry():

@@ -127,24 +127,57 @@ class LegOdometry(NamedTuple):
 
 
 def leg_odometry(stacked: np.ndarray, rows: int, v: np.ndarray,
-                 angular: Optional[np.ndarray] = None, out: Optional[LegOdometry] = None
-                 ) -> LegOdometry:
+                 angular: Optional[np.ndarray] = None, out: Optional[LegOdometry] = None,
+                 angular_covariance: Optional[np.ndarray] = None) -> LegOdometry:
     """
     Solve `J_c v = 0` over the stance contacts' rows for the base block, joint velocities given.
 
     `stacked` is the stance contacts' J_c in LOCAL or LOCAL_WORLD_ALIGNED (the least-squares fit
-    is the same in both: each contact's rows only turn). Where it does not determine the angular
-    velocity (one or two point contacts, or points on one line), `angular` [rad/s, root frame;
-    None: unknown, taken as 0] is used and its variance is UNMEASURED_VARIANCE. The covariance
-    of the rest is the fit's residual variance (how well the contacts agree) times (A^T A)^-1.
-    `out` lends its twist and covariance arrays to write into.
+    is the same in both: each contact's rows only turn). The covariance is the fit's residual
+    variance (how well the contacts agree) times (A^T A)^-1. Where the rows leave directions of
+    the base twist free (one point contact: every rotation about it; two: the rotation about
+    the line through them), those are borrowed from `angular` [rad/s, root frame; None: 0],
+    whose 3 x 3 `angular_covariance` (None or all zeros: unknown, UNMEASURED_VARIANCE) is
+    propagated into every block, linear and cross terms included. `out` lends its twist and
+    covariance arrays to write into.
     """
     twist, covariance = (np.zeros(6), np.zeros((6, 6))) if out is None else out[:2]
     if (rows == 6 or len(stacked) >= 9) and _fit(stacked, v, None, twist, covariance):
         return LegOdometry(twist, covariance, True)
-    omega = np.zeros(3) if angular is None else np.ascontiguousarray(angular, dtype=float)
-    _fit(stacked, v, omega, twist, covariance)
+    _fit_borrowing(stacked, v, angular, angular_covariance, twist, covariance)
     return LegOdometry(twist, covariance, False)
+
+
+def _fit_borrowing(stacked: np.ndarray, v: np.ndarray, angular: Optional[np.ndarray],
+                   angular_covariance: Optional[np.ndarray], twist: np.ndarray,
+                   covariance: np.ndarray) -> None:
+    """
+    Fit what the rows fix, borrow the free directions from the given angular velocity.
+
+    With A the base columns, b = -J_joints v_joints and N an orthonormal basis of A's null
+    space: x = x_p + N P (omega - x_p[3:]), P = (N_omega)^+, x_p = A^+ b. To first order
+    Sigma = M Sigma_p M^T + N P Sigma_omega P^T N^T, M = I - N P S_omega, Sigma_p = s^2 (A^T A)^+.
+    """
+    matrix, moved = stacked[:, :6], -stacked[:, 6:].dot(v[6:])
+    u, singular, vt = np.linalg.svd(matrix, full_matrices=True)
+    rank = int(np.sum(singular > RANK_TOLERANCE * singular[0])) if len(singular) else 0
+    range_basis, null = vt[:rank].T, vt[rank:].T
+    pseudo = range_basis / singular[:rank]
+    particular = pseudo.dot(u[:, :rank].T.dot(moved))
+    residual = matrix.dot(particular) - moved
+    redundancy = len(stacked) - rank
+    variance = (max(residual.dot(residual) / redundancy, VELOCITY_VARIANCE_FLOOR) if redundancy > 0
+                else VELOCITY_VARIANCE_FLOOR)
+    omega = np.zeros(3) if angular is None else np.asarray(angular, dtype=float)
+    sigma_omega = (UNMEASURED if angular_covariance is None or not np.any(angular_covariance)
+                   else np.asarray(angular_covariance, dtype=float))
+    borrow = null.dot(np.linalg.pinv(null[3:]))
+    """N P: how the borrowed angular velocity moves the whole twist (6 x 3)."""
+    twist[:] = particular + borrow.dot(omega - particular[3:])
+    keep = np.eye(6)
+    keep[:, 3:] -= borrow
+    fitted = variance * pseudo.dot(pseudo.T)
+    covariance[:] = keep.dot(fitted).dot(keep.T) + borrow.dot(sigma_omega).dot(borrow.T)
 
 
 def _fit(stacked: np.ndarray, v: np.ndarray, angular: Optional[np.ndarray], twist: np.ndarray,

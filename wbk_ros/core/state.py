@@ -95,6 +95,8 @@ class RobotState:
         self._last_layout: tuple = (None, None)
         """(names, layout) of the last tuple of names: a reader hands the same tuple again."""
         self.base_known = not model.floating_base
+        self.twist_covariance: Optional[np.ndarray] = None
+        """6 x 6 covariance of the base twist in the root frame, from odometry that gave it."""
         self._set_base_frame(base_frame or model.root_link)
 
     def _set_base_frame(self, base_frame: str) -> None:
@@ -161,12 +163,14 @@ class RobotState:
         return self.base_known and self._velocities_complete
 
     def set_base(self, position: Sequence[float], orientation: Sequence[float],
-                 linear: Sequence[float], angular: Sequence[float]) -> None:
+                 linear: Sequence[float], angular: Sequence[float],
+                 twist_covariance: Sequence[float] = ()) -> None:
         """
         Set the base from odometry: pose of `base_frame` in the world, twist in `base_frame`.
 
         position [m], orientation [qx, qy, qz, qw], linear [m/s] and angular [rad/s] velocity
-        expressed in `base_frame`, as nav_msgs/Odometry carries them.
+        expressed in `base_frame`, as nav_msgs/Odometry carries them; `twist_covariance` its
+        row-major 6 x 6 covariance, where given (kept in the root frame, `twist_covariance`).
         """
         if not self.model.floating_base:
             raise ConfigError(f'model "{self.model.name}" has a fixed base; it takes no odometry')
@@ -182,6 +186,12 @@ class RobotState:
             world_M_base = pin.XYZQUATToSE3(np.array([*values[:3], x, y, z, w]))
             self.q[0:7] = pin.SE3ToXYZQUAT(world_M_base * self._base_M_root)
             self.v[0:6] = self._base_twist_to_root @ np.array(values[7:])
+        if len(twist_covariance) == 36:
+            covariance = np.array(twist_covariance).reshape(6, 6)
+            if not self._base_is_root:
+                to_root = self._base_twist_to_root
+                covariance = to_root.dot(covariance).dot(to_root.T)
+            self.twist_covariance = covariance
         self.base_known = True
 
     def set_joints(self, names: Sequence[str], positions: Sequence[float] = (),

@@ -58,9 +58,13 @@ class ContactTracker:
         stacked = k.stacked_aligned_contact_jacobian()
         if states != self._all_in_contact:
             stacked = stacked[np.repeat(np.array(states) == IN_CONTACT, self.rows)]
-        angular = state.v[3:6] if state.base_known else None
+        angular = covariance = None
+        if state.base_known:
+            angular = state.v[3:6]
+            if state.twist_covariance is not None:
+                covariance = state.twist_covariance[3:, 3:]
         out = self._leg
-        leg = leg_odometry(stacked, self.rows, state.v, angular, out)
+        leg = leg_odometry(stacked, self.rows, state.v, angular, out, covariance)
         to_base = state.base_from_root
         if to_base is not None:
             out.twist[:] = to_base.dot(leg.twist)

@@ -199,6 +199,8 @@ class InputProcessor:
         stance = estimator.stance
         if stance.reads_efforts != self.joint_reader.with_efforts:
             self.joint_reader = JointStateReader(with_efforts=stance.reads_efforts)
+        if estimator.contacts.with_leg_odometry != self.odometry_reader.with_twist_covariance:
+            self.odometry_reader = OdometryReader(estimator.contacts.with_leg_odometry)
         self._take_wrench = stance.take_wrench if isinstance(stance, WrenchStance) else None
         if old is not None:
             old.retire(keep=self.encoder.own_outputs)
@@ -237,7 +239,8 @@ class InputProcessor:
                 self._reject('wrong_child_frame', f'odometry child_frame_id '
                              f'"{msg.child_frame_id}" is not the base frame "{state.base_frame}"')
                 return
-            state.set_base(msg.position, msg.orientation, msg.linear, msg.angular)
+            state.set_base(msg.position, msg.orientation, msg.linear, msg.angular,
+                           msg.twist_covariance)
         except StateError as error:
             self._reject(error.reason, f'odometry refused: {error}')
             return

@@ -33,6 +33,8 @@ from wbk_ros.wire.cdr import (
 COVARIANCE_BYTES = 36 * 8
 POSE_AND_TWIST = struct.Struct(f'<7d{COVARIANCE_BYTES}x6d')
 """An Odometry's pose, its covariance (skipped) and its twist: one block after the frames."""
+TWIST_COVARIANCE = struct.Struct('<36d')
+"""An Odometry's twist covariance, right after its twist."""
 WRENCH = struct.Struct('<6d')
 """A Wrench: force, then torque."""
 
@@ -60,6 +62,8 @@ class OdometryMessage(NamedTuple):
     orientation: tuple
     linear: tuple
     angular: tuple
+    twist_covariance: tuple = ()
+    """Row-major 6 x 6, read only by a reader made `with_twist_covariance`; () otherwise."""
 
 
 class WrenchMessage(NamedTuple):
@@ -246,7 +250,9 @@ class _OdometryLayout(NamedTuple):
 class OdometryReader:
     """Reads Odometry bytes, remembering where the last message's frame names put its pose."""
 
-    def __init__(self):
+    def __init__(self, with_twist_covariance: bool = False):
+        self.with_twist_covariance = with_twist_covariance
+        """Read the twist covariance too (leg odometry propagates it); skipped otherwise."""
         self._layout: Optional[_OdometryLayout] = None
 
     def read(self, data: bytes) -> OdometryMessage:
@@ -258,8 +264,10 @@ class OdometryReader:
             layout = self._layout = _OdometryLayout.of(data)
         values = POSE_AND_TWIST.unpack_from(data, layout.values_at)
         sec, nanosec = STAMP.unpack_from(data, STAMP_OFFSET)
+        covariance = (TWIST_COVARIANCE.unpack_from(data, layout.values_at + POSE_AND_TWIST.size)
+                      if self.with_twist_covariance else ())
         return OdometryMessage(sec, nanosec, *layout.names, values[:3], values[3:7],
-                               values[7:10], values[10:])
+                               values[7:10], values[10:], covariance)
 
 
 class WrenchReader:
