@@ -64,9 +64,12 @@ def main(args: Optional[list] = None) -> int:
     try:
         damage = run.process()
     except Refused as error:
-        run.finish()
+        run.abandon()
         print(f'wbk_bag: {error}', file=sys.stderr)
         return EXIT_REFUSED
+    except BaseException:
+        run.abandon()
+        raise
     run.finish()
     if damage is not None:
         print(f'wbk_bag: stopped at {damage}; output written up to there', file=sys.stderr)

@@ -4,8 +4,6 @@
 
 import argparse
 import logging
-from pathlib import Path
-import shutil
 import sys
 from typing import Optional
 
@@ -14,6 +12,7 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from std_msgs.msg import String
 
 from wbk_ros.bag import parameters, report
+from wbk_ros.bag.paths import OutputPaths, PathRefused
 from wbk_ros.bag.reader import BagDamage, BagError, open_bag, Record
 from wbk_ros.bag.sink import BagSink, resolve
 from wbk_ros.core import ConfigError, ContactDetection, ModelError, RobotModel
@@ -64,14 +63,16 @@ class RunEvents(ProcessorListener):
 class BagRun:
     """Reads the bag in log-time order into an InputProcessor whose Sink is a bag writer."""
 
-    def __init__(self, options: argparse.Namespace, config: Config, bag, topics: dict):
+    def __init__(self, options: argparse.Namespace, config: Config, bag, topics: dict,
+                 paths: OutputPaths):
         self.options = options
         self.bag = bag
         self.topics = topics
         """Role (joint_states, odom, robot_description) -> topic read for it."""
         self.wrenches = _wrench_topics(options, config, bag.topics())
         """Wrench topic -> its contact frame, under wrench detection."""
-        self.writer = Writer(output_path(options), version=Writer.VERSION_LATEST,
+        self.paths = paths
+        self.writer = Writer(paths.staging(), version=Writer.VERSION_LATEST,
                              storage_plugin=STORAGES[options.storage])
         self.writer.open()
         self.sink = BagSink(self.writer, options.namespace)
@@ -89,18 +90,23 @@ class BagRun:
         """Check options, parameters, bag topics and model before anything is written."""
         config = _config(options)
         try:
+            paths = OutputPaths(options.input, options.output, options.csv, options.report,
+                                options.overwrite)
+        except PathRefused as error:
+            raise Refused(str(error)) from None
+        try:
             bag = open_bag(options.input)
         except BagError as error:
             raise Refused(str(error)) from None
         available = bag.topics()
         topics = _input_topics(options, config, available)
         model = _model(config, topics, available)
-        run = cls(options, config, bag, topics)
+        run = cls(options, config, bag, topics, paths)
         if model is not None:
             try:
                 run.processor.use_model(model)
             except DOES_NOT_FIT as error:
-                run.writer.close()
+                run.abandon()
                 raise Refused(str(error)) from None
         return run
 
@@ -182,10 +188,16 @@ class BagRun:
         from tqdm import tqdm
         return tqdm(total=total, unit='msg', desc='wbk_bag', file=sys.stderr)
 
+    def abandon(self) -> None:
+        """Drop the staged output: the run ends without one."""
+        self.writer.close()
+        self.paths.abandon()
+
     def finish(self) -> None:
-        """Close the output (a valid bag in any case), then write the report and summary."""
+        """Close the output (a valid bag in any case) and put it in place; report, summary."""
         self.sink.flush()
         self.writer.close()
+        self.paths.commit()
         if self.record is None:
             return
         if self.options.csv:
@@ -195,16 +207,6 @@ class BagRun:
         if not self.options.quiet:
             for line in report.summary_lines(self.record):
                 print(line)
-
-
-def output_path(options: argparse.Namespace) -> Path:
-    """Return the output directory, cleared when --overwrite allows it."""
-    output = options.output
-    if output.exists():
-        if not options.overwrite:
-            raise Refused(f'output {output} exists; pass --overwrite to replace it')
-        shutil.rmtree(output) if output.is_dir() else output.unlink()
-    return output
 
 
 def _config(options: argparse.Namespace) -> Config:
