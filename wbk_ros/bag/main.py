@@ -15,6 +15,7 @@ from pathlib import Path
 import sys
 from typing import Optional
 
+from wbk_ros.bag.reader import BagDamage
 from wbk_ros.bag.run import BagRun, Refused
 
 EXIT_REFUSED, EXIT_DAMAGED = 1, 2
@@ -55,12 +56,27 @@ def parse_args(argv: list) -> argparse.Namespace:
 def main(args: Optional[list] = None) -> int:
     """Run the pipeline over the bag; one line on stderr for a refusal or damage."""
     options = parse_args(sys.argv[1:] if args is None else args)
-    logging.basicConfig(format='[%(levelname)s] [wbk_bag]: %(message)s', level=logging.WARNING)
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter('[%(levelname)s] [wbk_bag]: %(message)s'))
+    logger = logging.getLogger('wbk_bag')
+    logger.addHandler(handler)
+    logger.setLevel(logging.WARNING)
+    logger.propagate = False
+    try:
+        return _run(options)
+    finally:
+        logger.removeHandler(handler)
+
+
+def _run(options: argparse.Namespace) -> int:
     try:
         run = BagRun.prepare(options)
     except Refused as error:
         print(f'wbk_bag: {error}', file=sys.stderr)
         return EXIT_REFUSED
+    except BagDamage as damage:
+        print(f'wbk_bag: {damage}; no output written', file=sys.stderr)
+        return EXIT_DAMAGED
     try:
         damage = run.process()
     except Refused as error:

@@ -11,15 +11,16 @@ stream with BagDamage saying where, after every message before it.
 
 from dataclasses import dataclass
 import heapq
+import logging
 from pathlib import Path
 import re
 import struct
 from typing import Iterator, NamedTuple
 
-from mcap.exceptions import McapError
+from mcap.data_stream import ReadDataStream
 from mcap.reader import make_reader
-from mcap.records import Channel, Message, Schema
-from mcap.stream_reader import StreamReader
+from mcap.records import Channel, Chunk, Message, Schema
+from mcap.stream_reader import breakup_chunk, StreamReader
 
 REORDER_WINDOW = 256
 """Messages held to put a file's slightly out-of-order log times in order."""
@@ -72,7 +73,13 @@ def _split_files(path: Path, suffix: str) -> list:
 
 
 class McapBag:
-    """Messages of MCAP files, streamed record by record."""
+    """
+    Messages of MCAP files in log-time order.
+
+    A file with its summary is read through its chunk indexes, chunk by chunk as log time
+    reaches them (converters store topic after topic); a file without one (cut short) is
+    streamed record by record, put in order within a window of REORDER_WINDOW messages.
+    """
 
     storage = 'mcap'
 
@@ -80,8 +87,8 @@ class McapBag:
         self.files = files
 
     def topics(self) -> dict:
-        """Topic -> message type of every channel, as far as the files can be read."""
-        topics, schemas = {}, {}
+        """Topic -> message type of every channel; BagDamage where nothing can be read."""
+        topics, schemas, failure = {}, {}, None
         for file in self.files:
             summary = _summary(file)
             if summary is not None:
@@ -89,11 +96,17 @@ class McapBag:
                                if channel.schema_id in summary.schemas else ''
                                for channel in summary.channels.values()})
                 continue
-            for record in _safe_records(file):
-                if isinstance(record, Schema):
-                    schemas[record.id] = record.name
-                elif isinstance(record, Channel):
-                    topics[record.topic] = schemas.get(record.schema_id, '')
+            try:
+                for record in _stream(file):
+                    if isinstance(record, Schema):
+                        schemas[record.id] = record.name
+                    elif isinstance(record, Channel):
+                        topics[record.topic] = schemas.get(record.schema_id, '')
+            except Exception as error:  # noqa: B902 - every decoding failure is damage
+                failure = failure or (file, error)
+        if not topics and failure is not None:
+            file, error = failure
+            raise BagDamage(file.name, f'nothing could be read: {_mcap_reason(error)}')
         return topics
 
     def message_count(self, topics: set) -> tuple:
@@ -113,67 +126,138 @@ class McapBag:
     def records(self, topics: set) -> Iterator[Record]:
         """Messages of `topics` in log-time order; BagDamage where a file cannot be read on."""
         for file in self.files:
-            yield from _in_order(self._file_records(file, topics))
+            summary = _summary(file)
+            if summary is not None and summary.chunk_indexes:
+                yield from _indexed_records(file, summary, topics)
+            else:
+                yield from _in_order(_streamed_records(file, topics), file)
 
-    def _file_records(self, file: Path, topics: set) -> Iterator[Record]:
-        schemas, channels, count = {}, {}, 0
-        with open(file, 'rb') as stream:
-            records = StreamReader(stream, validate_crcs=True).records
-            while True:
-                try:
-                    record = next(records, None)
-                except (McapError, ValueError, EOFError, OSError) as error:
-                    raise BagDamage(f'{file.name} after {count} messages (byte {stream.tell()})',
-                                    _mcap_reason(error)) from None
-                if record is None:
-                    return
+
+def _indexed_records(file: Path, summary, topics: set) -> Iterator[Record]:
+    """
+    Yield a file's messages in log-time order through its chunk indexes (file order on ties).
+
+    A chunk is decoded when log time reaches its first message, so memory holds the chunks
+    that overlap in time; a chunk that cannot be decoded ends the file there.
+    """
+    channels = {channel_id: (channel.topic, summary.schemas[channel.schema_id].name
+                             if channel.schema_id in summary.schemas else '')
+                for channel_id, channel in summary.channels.items()}
+    heap = [(index.message_start_time, 0, index.chunk_start_offset, 0, index)
+            for index in summary.chunk_indexes
+            if not index.message_index_offsets or any(
+                channels.get(channel_id, ('',))[0] in topics
+                for channel_id in index.message_index_offsets)]
+    heapq.heapify(heap)
+    count = 0
+    with open(file, 'rb') as stream:
+        while heap:
+            log_ns, kind, offset, position, item = heapq.heappop(heap)
+            if kind == 1:
+                count += 1
+                yield item
+                continue
+            try:
+                stream.seek(offset + 1 + 8)
+                chunk = Chunk.read(ReadDataStream(stream))
+                decoded = breakup_chunk(chunk, validate_crc=True)
+            except Exception as error:  # noqa: B902 - every decoding failure is damage
+                raise BagDamage(f'{file.name} after {count} messages (chunk at byte {offset})',
+                                _mcap_reason(error)) from None
+            for position, record in enumerate(decoded):
                 if isinstance(record, Message):
                     channel = channels.get(record.channel_id)
-                    count += 1
                     if channel is not None and channel[0] in topics:
-                        yield Record(channel[0], channel[1], record.log_time, record.data)
-                elif isinstance(record, Schema):
-                    schemas[record.id] = record.name
-                elif isinstance(record, Channel):
-                    channels[record.id] = (record.topic, schemas.get(record.schema_id, ''))
+                        heapq.heappush(heap, (record.log_time, 1, offset, position, Record(
+                            channel[0], channel[1], record.log_time, record.data)))
+
+
+def _streamed_records(file: Path, topics: set) -> Iterator[Record]:
+    """Yield a file's messages in file order, record by record, up to where it cannot be read."""
+    schemas, channels, count = {}, {}, 0
+    with open(file, 'rb') as stream:
+        records = StreamReader(stream, validate_crcs=True).records
+        while True:
+            try:
+                record = next(records, None)
+            except Exception as error:  # noqa: B902 - every decoding failure is damage
+                if _ends_at_a_record_boundary(file):
+                    return
+                raise BagDamage(f'{file.name} after {count} messages (byte {stream.tell()})',
+                                _mcap_reason(error)) from None
+            if record is None:
+                return
+            if isinstance(record, Message):
+                channel = channels.get(record.channel_id)
+                count += 1
+                if channel is not None and channel[0] in topics:
+                    yield Record(channel[0], channel[1], record.log_time, record.data)
+            elif isinstance(record, Schema):
+                schemas[record.id] = record.name
+            elif isinstance(record, Channel):
+                channels[record.id] = (record.topic, schemas.get(record.schema_id, ''))
+
+
+RECORD_FRAME = struct.Struct('<BQ')
+"""An MCAP record's opcode and content length."""
+MAGIC_SIZE = 8
+
+
+def _ends_at_a_record_boundary(file: Path) -> bool:
+    """Tell whether the file's records end exactly where it does: whole, only unfinished."""
+    size, at = file.stat().st_size, MAGIC_SIZE
+    with open(file, 'rb') as stream:
+        while at + RECORD_FRAME.size <= size:
+            stream.seek(at)
+            _, length = RECORD_FRAME.unpack(stream.read(RECORD_FRAME.size))
+            at += RECORD_FRAME.size + length
+    return at == size
 
 
 def _summary(file: Path):
-    """Return the file's MCAP summary (channels, schemas); None when it has none (cut short)."""
+    """Return the file's MCAP summary (channels, schemas, chunk indexes); None if unusable."""
     with open(file, 'rb') as stream:
         try:
             return make_reader(stream).get_summary()
-        except (McapError, ValueError, EOFError, OSError, struct.error):
+        except Exception:  # noqa: B902 - a summary that cannot be read is no summary
             return None
 
 
-def _safe_records(file: Path) -> Iterator:
+def _stream(file: Path) -> Iterator:
     with open(file, 'rb') as stream:
-        try:
-            yield from StreamReader(stream).records
-        except (McapError, ValueError, EOFError, OSError):
-            return
+        yield from StreamReader(stream).records
 
 
 def _mcap_reason(error: Exception) -> str:
     text = str(error) or type(error).__name__
-    if isinstance(error, EOFError) or 'EndOfFile' in type(error).__name__:
+    if isinstance(error, (EOFError, struct.error)) or 'EndOfFile' in type(error).__name__:
         return 'the file ends inside a record (a recording cut short)'
-    return text
+    return f'{type(error).__name__}: {text}'
 
 
-def _in_order(records: Iterator[Record]) -> Iterator[Record]:
-    """Yield records in log-time order, within a window of REORDER_WINDOW (file order on ties)."""
+def _in_order(records: Iterator[Record], file: Path) -> Iterator[Record]:
+    """
+    Yield records in log-time order within a window of REORDER_WINDOW (file order on ties).
+
+    Records further out of order are taken as they come, counted, and said once.
+    """
     heap: list = []
+    last, late = None, 0
     try:
         for sequence, record in enumerate(records):
             heapq.heappush(heap, (record.log_ns, sequence, record))
             if len(heap) > REORDER_WINDOW:
-                yield heapq.heappop(heap)[2]
-    except BagDamage:
-        while heap:
-            yield heapq.heappop(heap)[2]
-        raise
+                record = heapq.heappop(heap)[2]
+                if last is not None and record.log_ns < last:
+                    late += 1
+                last = record.log_ns if last is None else max(last, record.log_ns)
+                yield record
+    finally:
+        if late:
+            logging.getLogger('wbk_bag').warning(
+                '%s has no usable summary and %d messages came out of log-time order beyond '
+                'the reorder window of %d: they were taken as they came', file.name, late,
+                REORDER_WINDOW)
     while heap:
         yield heapq.heappop(heap)[2]
 

@@ -19,7 +19,7 @@ from wbk_ros.core import ConfigError, ContactDetection, ModelError, RobotModel
 from wbk_ros.pipeline.config import Config, config_from_values
 from wbk_ros.pipeline.events import ProcessorListener
 from wbk_ros.pipeline.logs import ThrottledLog
-from wbk_ros.pipeline.processor import DOES_NOT_FIT, InputProcessor
+from wbk_ros.pipeline.processor import check_fits, DOES_NOT_FIT, InputProcessor
 from wbk_ros.pipeline.result import UpdateResult
 from wbk_ros.pipeline.topic_names import wrench_topic
 
@@ -69,7 +69,7 @@ class BagRun:
         self.bag = bag
         self.topics = topics
         """Role (joint_states, odom, robot_description) -> topic read for it."""
-        self.wrenches = _wrench_topics(options, config, bag.topics())
+        self.wrenches, self._missing_wrenches = _wrench_topics(options, config, bag.topics())
         """Wrench topic -> its contact frame, under wrench detection."""
         self.paths = paths
         self.writer = Writer(paths.staging(), version=Writer.VERSION_LATEST,
@@ -121,6 +121,8 @@ class BagRun:
         events, write, at = self.events, self.sink.write, self.sink.at
         tick = self._tick_rate if self.processor.config.publish_rate > 0 else None
         progress = self._progress()
+        if self.processor.model is not None:
+            self._say_missing_wrenches()
         try:
             for record in self.bag.records(set(handlers)):
                 if tick is not None:
@@ -162,11 +164,26 @@ class BagRun:
             xml = deserialize_message(record.data, String).data
         except Exception as error:  # noqa: B902 - rclpy raises several types for bad bytes
             raise BagDamage(f'{record.topic} at log time {record.log_ns}', str(error)) from None
-        self.processor.on_description(xml)
-        snapshot = self.processor.snapshot()
-        if snapshot.model is not None and snapshot.model_problem:
+        try:
+            model = RobotModel.from_xml(xml, self.processor.config.floating_base)
+        except ModelError as error:
+            self.processor.refuse_description(str(error))
+            return
+        try:
+            check_fits(model, self.processor.config)
+        except DOES_NOT_FIT as error:
             raise Refused(f'the robot_description at log time {record.log_ns} does not fit the '
-                          f'parameters: {snapshot.model_problem}')
+                          f'parameters: {error}') from None
+        self.processor.use_model(model)
+        self._say_missing_wrenches()
+
+    def _say_missing_wrenches(self) -> None:
+        """Once a model is in use: say which contacts have no wrench in the bag."""
+        if self._missing_wrenches:
+            logging.getLogger('wbk_bag').warning(
+                'the bag has no wrench on %s: those contacts stay unknown',
+                ', '.join(self._missing_wrenches))
+            self._missing_wrenches = []
 
     def _tick_rate(self, log_ns: int) -> None:
         """Rate gating in log time: every 1 / publish_rate s since the first record."""
@@ -242,10 +259,10 @@ def _input_topics(options: argparse.Namespace, config: Config, available: dict) 
     return topics
 
 
-def _wrench_topics(options: argparse.Namespace, config: Config, available: dict) -> dict:
-    """Return {topic: contact frame} of the wrenches read; a contact without one stays unknown."""
+def _wrench_topics(options: argparse.Namespace, config: Config, available: dict) -> tuple:
+    """Return ({topic: contact frame} of the wrenches read, the wrench topics the bag lacks)."""
     if config.contact_detection is not ContactDetection.WRENCH:
-        return {}
+        return {}, []
     topics = {resolve(wrench_topic(frame), options.namespace, 'wbk'): frame
               for frame in config.contact_frames}
     for topic in topics:
@@ -253,10 +270,7 @@ def _wrench_topics(options: argparse.Namespace, config: Config, available: dict)
             raise Refused(f'topic "{topic}" holds {available[topic]}, which wbk_bag cannot read '
                           f'as a contact wrench ({WRENCH_TYPE})')
     missing = [topic for topic in topics if topic not in available]
-    if missing:
-        logging.getLogger('wbk_bag').warning(
-            'the bag has no wrench on %s: those contacts stay unknown', ', '.join(missing))
-    return {topic: frame for topic, frame in topics.items() if topic in available}
+    return {topic: frame for topic, frame in topics.items() if topic in available}, missing
 
 
 def _model(config: Config, topics: dict, available: dict) -> Optional[RobotModel]:
