@@ -9,6 +9,7 @@ from support.bag_files import motion, read_bag
 from support.mcap_files import CHUNK, data_end, records, write_mcap
 from support.robots import robot_urdf, TALOS
 from test_bag import run
+from wbk_ros.bag.main import main as wbk_bag
 from wbk_ros.core import RobotModel
 
 MODEL = RobotModel.from_file(robot_urdf(TALOS))
@@ -55,7 +56,7 @@ def test_a_summary_less_mcap_out_of_order_beyond_the_window_says_so(
         tmp_path, messages, capsys):
     bag = write_mcap(tmp_path / 'cut.mcap', messages, URDF, by_topic=True, summary=False,
                      chunk_size=64 << 10)
-    assert run(bag, '-o', tmp_path / 'out') in (0, 1)
+    assert wbk_bag([str(bag), '-o', str(tmp_path / 'out')]) in (0, 1)
     err = capsys.readouterr().err
     assert 'out of log-time order' in err and err.count('out of log-time order') == 1, err
 

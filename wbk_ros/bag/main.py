@@ -27,6 +27,11 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_REFUSED, f'{self.prog}: {message}\n')
 
 
+def _absolute(namespace: str) -> str:
+    """Return a namespace as ROS takes it: `robot1` means `/robot1`."""
+    return '/' + namespace.strip('/') if namespace.strip('/') else ''
+
+
 def parse_args(argv: list) -> argparse.Namespace:
     parser = _Parser(prog='wbk_bag', description=__doc__.split('\n\n')[0].strip())
     parser.add_argument('input', type=Path, help='rosbag2 directory, or a single .mcap file')
@@ -39,7 +44,7 @@ def parse_args(argv: list) -> argparse.Namespace:
     parser.add_argument('--urdf', type=Path, help='URDF file (sets urdf_path)')
     parser.add_argument('--joint-states', help='JointState topic (default <ns>/joint_states)')
     parser.add_argument('--odom', help='Odometry topic (default <ns>/odom)')
-    parser.add_argument('--namespace', default='',
+    parser.add_argument('--namespace', default='', type=_absolute,
                         help='the node namespace: outputs under <ns>/wbk/..., inputs in <ns>')
     parser.add_argument('--storage', choices=('mcap', 'sqlite3'), default='mcap',
                         help='output storage (default mcap)')
@@ -49,7 +54,8 @@ def parse_args(argv: list) -> argparse.Namespace:
     parser.add_argument('--report', type=Path, metavar='FILE.png',
                         help='plot per contact |J_c v|, CoM height and velocity')
     parser.add_argument('--csv', type=Path, help='write the per-update numbers the plot shows')
-    parser.add_argument('--quiet', action='store_true', help='no progress bar, no summary')
+    parser.add_argument('--quiet', action='store_true',
+                        help='no progress bar, warnings or summary: only a refusal or damage')
     return parser.parse_args(argv)
 
 
@@ -60,7 +66,7 @@ def main(args: Optional[list] = None) -> int:
     handler.setFormatter(logging.Formatter('[%(levelname)s] [wbk_bag]: %(message)s'))
     logger = logging.getLogger('wbk_bag')
     logger.addHandler(handler)
-    logger.setLevel(logging.WARNING)
+    logger.setLevel(logging.ERROR if options.quiet else logging.WARNING)
     logger.propagate = False
     try:
         return _run(options)
@@ -86,10 +92,13 @@ def _run(options: argparse.Namespace) -> int:
     except BaseException:
         run.abandon()
         raise
-    run.finish()
+    nothing = run.finish()
     if damage is not None:
         print(f'wbk_bag: stopped at {damage}; output written up to there', file=sys.stderr)
         return EXIT_DAMAGED
+    if nothing is not None:
+        print(f'wbk_bag: {nothing}', file=sys.stderr)
+        return EXIT_REFUSED
     return 0
 
 

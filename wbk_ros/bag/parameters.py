@@ -7,8 +7,15 @@ from pathlib import Path
 from wbk_ros.core import ConfigError
 import yaml
 
-NODE_KEYS = ('/**', 'wbk', '/wbk')
-"""Params-file entries that apply to the node: any node, or one named wbk."""
+NODE_KEYS = ('/**', 'wbk', '/wbk', '/**/wbk')
+"""Params-file entries that apply to the node: any node, or one named wbk (in any namespace)."""
+RCLPY_PARAMETERS = ('use_sim_time',)
+RCLPY_PREFIXES = ('qos_overrides.',)
+
+
+def is_rclpy_parameter(name: str) -> bool:
+    """Tell whether `name` is one of rclpy's own parameters, which no node spec declares."""
+    return name in RCLPY_PARAMETERS or name.startswith(RCLPY_PREFIXES)
 
 
 def from_params_file(path: Path, namespace: str = '') -> dict:

@@ -3,11 +3,13 @@
 """One wbk_bag run: the bag opened, the pipeline set up as the node sets it up, then driven."""
 
 import argparse
+from collections import Counter
 import logging
 import sys
 from typing import Optional
 
-from rclpy.serialization import deserialize_message
+from builtin_interfaces.msg import Time
+from rclpy.serialization import deserialize_message, serialize_message
 from rosbags.rosbag2 import StoragePlugin, Writer
 from std_msgs.msg import String
 
@@ -16,7 +18,9 @@ from wbk_ros.bag.paths import OutputPaths, PathRefused
 from wbk_ros.bag.reader import BagDamage, BagError, open_bag, Record
 from wbk_ros.bag.sink import BagSink, resolve
 from wbk_ros.core import ConfigError, ContactDetection, ModelError, RobotModel
+from wbk_ros.pipeline import outputs
 from wbk_ros.pipeline.config import Config, config_from_values
+from wbk_ros.pipeline.diagnostics import diagnostics_message, take_snapshot
 from wbk_ros.pipeline.events import ProcessorListener
 from wbk_ros.pipeline.logs import ThrottledLog
 from wbk_ros.pipeline.processor import check_fits, DOES_NOT_FIT, InputProcessor
@@ -27,6 +31,8 @@ STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
 INPUT_TYPES = {'joint_states': 'sensor_msgs/msg/JointState', 'odom': 'nav_msgs/msg/Odometry',
                'robot_description': 'std_msgs/msg/String'}
 WRENCH_TYPE = 'geometry_msgs/msg/WrenchStamped'
+DIAGNOSTICS_PERIOD_NS = 1_000_000_000
+"""The node's diagnostics period, in log time."""
 PROGRESS_MIN_SECONDS = 5.0
 """Bags shorter than this [s of log time] get no progress bar."""
 
@@ -42,6 +48,10 @@ class RunEvents(ProcessorListener):
         self.record = record
         self.rows = rows
         self.updates = 0
+        self.joint_states = 0
+        """Joint states read from the bag (the run counts them as it hands them over)."""
+        self.refused: Counter = Counter()
+        """Inputs refused, by reason."""
         self.damaged = False
         """A message was refused as malformed: in a bag that is damage (rmw wrote whole CDR)."""
 
@@ -55,17 +65,26 @@ class RunEvents(ProcessorListener):
                             com, com_velocity, result.contact_states)
 
     def on_rejection(self, reason: str, text: str) -> None:
-        """Note a malformed message."""
+        """Count the refusal; a malformed message is damage."""
+        self.refused[reason] += 1
         if reason == 'malformed':
             self.damaged = True
+
+    def summary(self) -> str:
+        """Return the run's last line: updates written of joint states read, refusals."""
+        refused = ', '.join(f'{reason} {count}' for reason, count in self.refused.most_common())
+        return (f'{self.updates} updates written of {self.joint_states} joint states read'
+                + (f'; refused: {refused}' if refused else ''))
 
 
 class BagRun:
     """Reads the bag in log-time order into an InputProcessor whose Sink is a bag writer."""
 
     def __init__(self, options: argparse.Namespace, config: Config, bag, topics: dict,
-                 paths: OutputPaths):
+                 paths: OutputPaths, notes: tuple = ()):
         self.options = options
+        self.notes = notes
+        """What the run chose or ignored for the user, said in its summary."""
         self.bag = bag
         self.topics = topics
         """Role (joint_states, odom, robot_description) -> topic read for it."""
@@ -84,11 +103,16 @@ class BagRun:
                        if options.report or options.csv else None)
         self.events = RunEvents(self.record, config.contact_model.rows)
         self.processor.add_listener(self.events)
+        self._send_diagnostics = self.sink.add(outputs.DIAGNOSTICS)
+        self._node_name = f'{options.namespace.rstrip("/")}/wbk'
+        self._next_report: Optional[int] = None
+        """Log time of the next /diagnostics report."""
 
     @classmethod
     def prepare(cls, options: argparse.Namespace) -> 'BagRun':
         """Check options, parameters, bag topics and model before anything is written."""
-        config = _config(options)
+        values, notes = _values(options)
+        config = _config_of(values)
         try:
             paths = OutputPaths(options.input, options.output, options.csv, options.report,
                                 options.overwrite)
@@ -99,9 +123,15 @@ class BagRun:
         except BagError as error:
             raise Refused(str(error)) from None
         available = bag.topics()
+        if ('contact_detection' not in values
+                and _all_wrenches_recorded(options, config, available)):
+            values['contact_detection'] = 'wrench'
+            config = _config_of(values)
+            notes += ('contact_detection: wrench (every contact frame has a wrench topic in the '
+                      'bag)',)
         topics = _input_topics(options, config, available)
         model = _model(config, topics, available)
-        run = cls(options, config, bag, topics, paths)
+        run = cls(options, config, bag, topics, paths, notes)
         if model is not None:
             try:
                 run.processor.use_model(model)
@@ -123,10 +153,12 @@ class BagRun:
         progress = self._progress()
         if self.processor.model is not None:
             self._say_missing_wrenches()
+        report_diagnostics = self._report_diagnostics
         try:
             for record in self.bag.records(set(handlers)):
                 if tick is not None:
                     tick(record.log_ns)
+                report_diagnostics(record.log_ns)
                 at(record.log_ns)
                 if copies is not None:
                     connection = copies.get(record.topic)
@@ -148,7 +180,21 @@ class BagRun:
         return None
 
     def _joint_state(self, record: Record) -> None:
+        self.events.joint_states += 1
         self.processor.on_joint_state(record.data, record.log_ns)
+
+    def _report_diagnostics(self, log_ns: int) -> None:
+        """Write the node's /diagnostics report every second of log time from the first record."""
+        if self._next_report is None:
+            self._next_report = log_ns + DIAGNOSTICS_PERIOD_NS
+        while log_ns >= self._next_report:
+            at = self._next_report
+            snapshot = take_snapshot(self.processor, DIAGNOSTICS_PERIOD_NS * 1e-9, now_ns=at)
+            self.sink.at(at)
+            self._send_diagnostics(serialize_message(diagnostics_message(
+                snapshot, self._node_name, Time(sec=at // 1_000_000_000,
+                                                nanosec=at % 1_000_000_000))))
+            self._next_report += DIAGNOSTICS_PERIOD_NS
 
     def _odometry(self, record: Record) -> None:
         self.processor.on_odometry(record.data, record.log_ns)
@@ -210,31 +256,75 @@ class BagRun:
         self.writer.close()
         self.paths.abandon()
 
-    def finish(self) -> None:
-        """Close the output (a valid bag in any case) and put it in place; report, summary."""
+    def finish(self) -> Optional[str]:
+        """
+        Close the output (a valid bag in any case), put it in place, write report and summary.
+
+        Return why nothing was written where a non-empty bag gave no update, else None.
+        """
         self.sink.flush()
         self.writer.close()
         self.paths.commit()
-        if self.record is None:
-            return
-        if self.options.csv:
-            report.write_csv(self.record, self.options.csv)
-        if self.options.report:
-            report.write_png(self.record, self.options.report)
+        if self.record is not None:
+            if self.options.csv:
+                report.write_csv(self.record, self.options.csv)
+            if self.options.report:
+                report.write_png(self.record, self.options.report)
+            if not self.options.quiet:
+                for line in report.summary_lines(self.record):
+                    print(line)
+        events = self.events
+        if events.joint_states and not events.updates:
+            return f'no update written of {events.joint_states} joint states read: ' + (
+                self._why_no_update())
         if not self.options.quiet:
-            for line in report.summary_lines(self.record):
-                print(line)
+            for note in self.notes:
+                print(f'wbk_bag: {note}', file=sys.stderr)
+            print(f'wbk_bag: {events.summary()}', file=sys.stderr)
+        return None
+
+    def _why_no_update(self) -> str:
+        refused = self.events.refused.most_common(1)
+        if refused:
+            reason, count = refused[0]
+            return f'every one refused, mostly {reason} ({count})'
+        snapshot = self.processor.snapshot()
+        return 'awaiting ' + ('; '.join(snapshot.awaiting) or snapshot.model_problem or
+                              'a joint state the model can use')
 
 
-def _config(options: argparse.Namespace) -> Config:
-    """Read the node's parameters from params files, then -p, then --urdf."""
+def _values(options: argparse.Namespace) -> tuple:
+    """
+    Read the node's parameters from params files, then -p, then --urdf; and what was ignored.
+
+    rclpy's own parameters (`use_sim_time`, `qos_overrides.*`) are accepted and said once:
+    offline they mean nothing.
+    """
     values = {}
     try:
         for path in options.params_file:
             values.update(parameters.from_params_file(path, options.namespace))
         values.update(parameters.from_assignments(options.assignments))
-        if options.urdf is not None:
-            values['urdf_path'] = str(options.urdf)
+    except ConfigError as error:
+        raise Refused(str(error)) from None
+    if options.urdf is not None:
+        values['urdf_path'] = str(options.urdf)
+    ignored = sorted(name for name in values if parameters.is_rclpy_parameter(name))
+    for name in ignored:
+        del values[name]
+    notes = ((f'{", ".join(ignored)}: no meaning offline, ignored',) if ignored else ())
+    return values, notes
+
+
+def _all_wrenches_recorded(options: argparse.Namespace, config: Config, available: dict) -> bool:
+    """Tell whether the bag has a WrenchStamped topic for every contact frame."""
+    return bool(config.contact_frames) and all(
+        available.get(resolve(wrench_topic(frame), options.namespace, 'wbk')) == WRENCH_TYPE
+        for frame in config.contact_frames)
+
+
+def _config_of(values: dict) -> Config:
+    try:
         return config_from_values(values)
     except ConfigError as error:
         raise Refused(str(error)) from None

@@ -1,0 +1,115 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""What a wbk_bag run tells its user: the summary, silent failures, diagnostics, detection."""
+import math
+
+from diagnostic_msgs.msg import DiagnosticArray
+import pytest
+from rclpy.serialization import deserialize_message, serialize_message
+from support.bag_files import motion, read_bag, write_bag
+from support.messages import joint_state
+from support.robots import DEMO_URDF, robot_urdf, TALOS
+from test_bag import talos_bag
+from wbk_ros.bag.main import main as wbk_bag
+from wbk_ros.core import RobotModel
+from wbk_ros.demo.record import record
+
+TALOS_MODEL = RobotModel.from_file(robot_urdf(TALOS))
+
+
+def wbk(*args) -> int:
+    return wbk_bag([str(arg) for arg in args])
+
+
+def lines(capsys) -> list:
+    return [line for line in capsys.readouterr().err.splitlines() if line.strip()]
+
+
+def test_every_run_ends_with_a_summary_of_updates_and_rejections(tmp_path, capsys):
+    messages = motion(TALOS_MODEL, 50)
+    names = list(TALOS_MODEL.joint_names)
+    broken = serialize_message(joint_state(names, [math.nan] * len(names), [], 100.0001))
+    messages.insert(10, (messages[9][0], '/joint_states', broken))
+    bag = write_bag(tmp_path / 'in', messages, urdf=robot_urdf(TALOS).read_text())
+    assert wbk(bag, '-o', tmp_path / 'out') == 0
+    summary = lines(capsys)[-1]
+    assert summary == 'wbk_bag: 50 updates written of 51 joint states read; refused: non_finite 1'
+    assert wbk(bag, '-o', tmp_path / 'quiet', '--quiet') == 0
+    assert lines(capsys) == []
+
+
+def test_zero_updates_from_a_non_empty_bag_is_exit_1_with_the_dominant_reason(tmp_path, capsys):
+    bag = talos_bag(tmp_path, count=30)
+    assert wbk(bag, '-o', tmp_path / 'out', '--urdf', DEMO_URDF, '--quiet') == 1
+    line = lines(capsys)[-1]
+    assert line.startswith('wbk_bag: no update written of 30 joint states read: ') and (
+        'no_known_joints' in line), line
+    assert (tmp_path / 'out').exists()
+
+
+def test_diagnostics_go_into_the_output_at_1_hz_of_log_time(tmp_path):
+    bag = talos_bag(tmp_path, count=3500)
+    assert wbk(bag, '-o', tmp_path / 'out', '--quiet') == 0
+    reports = read_bag(tmp_path / 'out')['/diagnostics']
+    times = [log_ns for log_ns, _ in reports]
+    assert len(reports) == 3 and all(b - a == 1_000_000_000 for a, b in zip(times, times[1:]))
+    statuses = {status.name: status for status in deserialize_message(
+        reports[-1][1], DiagnosticArray).status}
+    assert set(statuses) == {'/wbk: model', '/wbk: inputs', '/wbk: contacts', '/wbk: compute'}
+    assert statuses['/wbk: inputs'].message == 'inputs flowing'
+
+
+def test_with_publish_rate_the_report_follows_the_updates_written(tmp_path, capsys):
+    bag = talos_bag(tmp_path, count=200)
+    csv = tmp_path / 'numbers.csv'
+    assert wbk(bag, '-o', tmp_path / 'out', '-p', 'publish_rate:=100', '-p',
+               'contact_frames:=[left_sole_link]', '--csv', csv, '--quiet') == 0
+    rows = csv.read_text().splitlines()[1:]
+    assert len(rows) == len(read_bag(tmp_path / 'out')['/wbk/link_poses']) == 19
+
+
+@pytest.fixture(scope='module')
+def walking_bag(tmp_path_factory):
+    path = tmp_path_factory.mktemp('walk') / 'demo_bag'
+    record(path, 2.0, 200.0)
+    return path
+
+
+def test_wrench_detection_is_taken_when_every_contact_has_a_wrench_topic(tmp_path, capsys,
+                                                                         walking_bag):
+    assert wbk(walking_bag, '-o', tmp_path / 'out', '-p', 'contact_frames:=[l_sole, r_sole]',
+               '--csv', tmp_path / 'walk.csv') == 0
+    out = capsys.readouterr()
+    assert 'contact_detection: wrench (every contact frame has a wrench topic in the bag)' in (
+        out.err)
+    assert '0 slip events' in out.out and 'slip events: ' not in out.out, out.out
+    assert wbk(walking_bag, '-o', tmp_path / 'fixed', '-p', 'contact_frames:=[l_sole, r_sole]',
+               '-p', 'contact_detection:=fixed', '--quiet') == 0
+
+
+def test_a_params_file_of_a_robot_stack_is_taken(tmp_path, capsys):
+    bag = talos_bag(tmp_path, count=20)
+    params = tmp_path / 'robot.yaml'
+    params.write_text('/**/wbk:\n  ros__parameters:\n    use_sim_time: true\n'
+                      '    qos_overrides./joint_states.subscription.reliability: best_effort\n'
+                      '    contact_frames: [left_sole_link]\n')
+    assert wbk(bag, '-o', tmp_path / 'out', '--params-file', params) == 0
+    err = capsys.readouterr().err
+    assert err.count('no meaning offline') == 1, err
+    topics = read_bag(tmp_path / 'out')
+    assert '/wbk/contacts/left_sole_link/twist' in topics
+
+
+def test_a_namespace_without_its_slash_is_absolute(tmp_path):
+    messages = [(log_ns, '/robot1' + topic, data) for log_ns, topic, data in
+                motion(TALOS_MODEL, 10)]
+    bag = write_bag(tmp_path / 'in', messages, urdf=robot_urdf(TALOS).read_text(),
+                    namespace='/robot1')
+    assert wbk(bag, '-o', tmp_path / 'out', '--namespace', 'robot1', '--quiet') == 0
+    assert len(read_bag(tmp_path / 'out')['/robot1/wbk/link_poses']) == 10
+
+
+def test_an_unknown_contact_frame_is_refused_in_exactly_one_line(tmp_path, capsys):
+    bag = talos_bag(tmp_path, count=20)
+    assert wbk(bag, '-o', tmp_path / 'out', '-p', 'contact_frames:=[nope]') == 1
+    assert len(lines(capsys)) == 1
