@@ -94,7 +94,7 @@ def _run(options: argparse.Namespace) -> int:
         raise
     nothing = run.finish()
     if damage is not None:
-        print(f'wbk_bag: stopped at {damage}; output written up to there', file=sys.stderr)
+        print(f'wbk_bag: {damage.said()}', file=sys.stderr)
         return EXIT_DAMAGED
     if nothing is not None:
         print(f'wbk_bag: {nothing}', file=sys.stderr)

@@ -9,11 +9,13 @@ to the cut. sqlite3 bags are read with `rosbags`. Either way, what cannot be rea
 stream with BagDamage saying where, after every message before it.
 """
 
+from contextlib import closing
 from dataclasses import dataclass
 import heapq
 import logging
 from pathlib import Path
 import re
+import sqlite3
 import struct
 from typing import Iterator, NamedTuple
 
@@ -21,6 +23,7 @@ from mcap.data_stream import ReadDataStream
 from mcap.reader import make_reader
 from mcap.records import Channel, Chunk, Message, Schema
 from mcap.stream_reader import breakup_chunk, StreamReader
+import yaml
 
 REORDER_WINDOW = 256
 """Messages held to put a file's slightly out-of-order log times in order."""
@@ -45,22 +48,32 @@ class BagDamage(Exception):
 
     where: str
     reason: str
+    line: str = ''
+    """The one line a user reads; by default where it stopped and why."""
 
     def __str__(self) -> str:
         return f'{self.where}: {self.reason}'
 
+    def said(self) -> str:
+        """Return the line to print after `wbk_bag: `."""
+        return self.line or f'stopped at {self}; output written up to there'
+
 
 def open_bag(path: Path) -> 'McapBag | SqliteBag':
-    """Open a rosbag2 directory or a single .mcap file."""
+    """Open a rosbag2 directory (its metadata.yaml optional) or a single .mcap file."""
     if path.is_file() and path.suffix == '.mcap':
         return McapBag([path])
     if not path.is_dir():
         raise BagError(f'{path} is neither a rosbag2 directory nor a .mcap file')
     mcaps, sqlites = _split_files(path, '.mcap'), _split_files(path, '.db3')
+    missing = tuple(entry for entry in listed_files(path) if not (path / entry[0]).exists())
     if mcaps:
-        return McapBag(mcaps)
+        return McapBag(mcaps, missing)
     if sqlites:
-        return SqliteBag(path)
+        return SqliteBag(sqlites, missing)
+    if missing:
+        raise BagDamage(path.name, f'nothing could be read: every file its metadata.yaml lists '
+                                   f'is missing ({", ".join(n for n, _, _ in missing)})')
     raise BagError(f'{path} holds no .mcap or .db3 file')
 
 
@@ -83,8 +96,10 @@ class McapBag:
 
     storage = 'mcap'
 
-    def __init__(self, files: list):
+    def __init__(self, files: list, missing: tuple = ()):
         self.files = files
+        self.missing = missing
+        """Files metadata.yaml lists that are not there: (name, first and last log time)."""
 
     def topics(self) -> dict:
         """Topic -> message type of every channel; BagDamage where nothing can be read."""
@@ -131,6 +146,7 @@ class McapBag:
                 yield from _indexed_records(file, summary, topics)
             else:
                 yield from _in_order(_streamed_records(file, topics), file)
+        _say_missing(self.missing)
 
 
 def _indexed_records(file: Path, summary, topics: set) -> Iterator[Record]:
@@ -263,44 +279,87 @@ def _in_order(records: Iterator[Record], file: Path) -> Iterator[Record]:
 
 
 class SqliteBag:
-    """Messages of a sqlite3 rosbag2 bag, read with rosbags in log-time order."""
+    """Messages of sqlite3 rosbag2 files, read with sqlite3 itself, file by file by timestamp."""
 
     storage = 'sqlite3'
+    QUERY = ('SELECT t.name, t.type, m.timestamp, m.data FROM messages m JOIN topics t '
+             'ON m.topic_id = t.id WHERE t.name IN ({}) ORDER BY m.timestamp, m.id')
 
-    def __init__(self, path: Path):
-        from rosbags.rosbag2 import Reader
-        from rosbags.rosbag2.errors import ReaderError
-        self._path = path
+    def __init__(self, files: list, missing: tuple = ()):
+        self.files = files
+        self.missing = missing
+        """Files metadata.yaml lists that are not there: (name, first and last log time)."""
+
+    def _query(self, file: Path, query: str, parameters=()) -> list:
         try:
-            self._reader = Reader(path)
-            self._reader.open()
-        except (ReaderError, OSError) as error:
-            raise BagError(f'{path}: {error}') from None
+            with closing(sqlite3.connect(f'file:{file}?mode=ro', uri=True)) as connection:
+                return connection.execute(query, parameters).fetchall()
+        except sqlite3.Error as error:
+            raise BagDamage(file.name, f'nothing could be read: {error}') from None
 
     def topics(self) -> dict:
-        return {connection.topic: connection.msgtype for connection in self._reader.connections}
+        """Topic -> message type of every file's topics table."""
+        topics = {}
+        for file in self.files:
+            topics.update(self._query(file, 'SELECT name, type FROM topics'))
+        return topics
 
     def message_count(self, topics: set) -> tuple:
-        """(messages of `topics`, seconds of log time) from the bag's metadata."""
-        count = sum(c.msgcount for c in self._reader.connections if c.topic in topics)
-        return count, self._reader.duration * 1e-9
+        """(messages of `topics`, seconds of log time) of every file."""
+        count, start, end = 0, None, None
+        marks = ', '.join('?' * len(topics))
+        for file in self.files:
+            n, first, last = self._query(
+                file, 'SELECT COUNT(*), MIN(m.timestamp), MAX(m.timestamp) FROM messages m '
+                      f'JOIN topics t ON m.topic_id = t.id WHERE t.name IN ({marks})',
+                tuple(topics))[0]
+            count += n
+            if first is not None:
+                start = first if start is None else min(start, first)
+                end = last if end is None else max(end, last)
+        return count, ((end - start) * 1e-9 if start is not None else 0.0)
 
     def records(self, topics: set) -> Iterator[Record]:
-        """Messages of `topics` in log-time order; BagDamage where a row cannot be read."""
-        connections = [c for c in self._reader.connections if c.topic in topics]
-        count = 0
-        messages = self._reader.messages(connections=connections)
-        while True:
+        """Messages of `topics` in timestamp order; BagDamage where a row cannot be read."""
+        query = self.QUERY.format(', '.join('?' * len(topics)))
+        for file in self.files:
+            count = 0
             try:
-                item = next(messages, None)
-            except Exception as error:  # noqa: B902 - sqlite3 and rosbags errors alike
-                raise BagDamage(f'{self._path.name} after {count} messages',
+                with closing(sqlite3.connect(f'file:{file}?mode=ro', uri=True)) as connection:
+                    for topic, msgtype, log_ns, data in connection.execute(query,
+                                                                           tuple(topics)):
+                        count += 1
+                        yield Record(topic, msgtype, log_ns, bytes(data))
+            except sqlite3.Error as error:
+                raise BagDamage(f'{file.name} after {count} messages',
                                 f'{type(error).__name__}: {error}') from None
-            if item is None:
-                return
-            connection, log_ns, data = item
-            count += 1
-            yield Record(connection.topic, connection.msgtype, log_ns, bytes(data))
+        _say_missing(self.missing)
 
-    def close(self) -> None:
-        self._reader.close()
+
+def listed_files(path: Path) -> list:
+    """Return (name, first log time, last log time) of each file metadata.yaml lists."""
+    metadata = path / 'metadata.yaml'
+    if not metadata.is_file():
+        return []
+    try:
+        information = yaml.safe_load(metadata.read_text())['rosbag2_bagfile_information']
+        listed = []
+        for entry in information.get('files') or []:
+            start = int(entry['starting_time']['nanoseconds_since_epoch'])
+            listed.append((entry['path'], start, start + int(entry['duration']['nanoseconds'])))
+        return listed or [(name, None, None) for name in information['relative_file_paths']]
+    except (yaml.YAMLError, KeyError, TypeError, ValueError, OSError):
+        return []
+
+
+def _say_missing(missing: tuple) -> None:
+    """Raise the damage of files the metadata lists and the bag lacks, once the rest is read."""
+    if not missing:
+        return
+    names = ', '.join(name for name, _, _ in missing)
+    times = '; '.join(f'{name}: log time {start * 1e-9:.3f} to {end * 1e-9:.3f} s'
+                      if start is not None else f'{name}: log times unknown'
+                      for name, start, end in missing)
+    raise BagDamage(names, f'missing (listed in metadata.yaml; {times})',
+                    f'the bag lacks {names}: missing, though its metadata.yaml lists it '
+                    f'({times}); the files that exist were processed')
