@@ -9,6 +9,7 @@ to the cut. sqlite3 bags are read with `rosbags`. Either way, what cannot be rea
 stream with BagDamage saying where, after every message before it.
 """
 
+from collections import deque
 from contextlib import closing
 from dataclasses import dataclass
 import heapq
@@ -23,6 +24,7 @@ from mcap.data_stream import ReadDataStream
 from mcap.reader import make_reader
 from mcap.records import Channel, Chunk, Message, Schema
 from mcap.stream_reader import breakup_chunk, StreamReader
+from wbk_ros.wire.cdr import read_stamp, STAMP_END
 import yaml
 
 REORDER_WINDOW = 256
@@ -276,6 +278,48 @@ def _in_order(records: Iterator[Record], file: Path) -> Iterator[Record]:
                 REORDER_WINDOW)
     while heap:
         yield heapq.heappop(heap)[2]
+
+
+STAMP_WINDOW_NS = 50_000_000
+"""Log time over which one topic's messages are put in stamp order: recorders jitter by ms."""
+
+
+def in_stamp_order(records: Iterator[Record], topic: str,
+                   window_ns: int = STAMP_WINDOW_NS) -> Iterator[Record]:
+    """
+    Yield records with those of `topic` in header-stamp order within `window_ns` of log time.
+
+    A recorder logs a message when it comes, a few ms off its stamp: the topic's messages are
+    permuted among their own places by stamp, every other record keeps its place, so recorder
+    jitter makes no stamp go backwards. Bytes that hold no stamp keep their place too.
+    """
+    held: deque = deque()
+    """(log time, record or None): the records of the window, None for a place of `topic`."""
+    stamped: list = []
+    """(stamp, arrival, record) of the topic's records in the window."""
+    arrival = 0
+    try:
+        for record in records:
+            if record.topic == topic and len(record.data) >= STAMP_END:
+                arrival += 1
+                heapq.heappush(stamped, (read_stamp(record.data), arrival, record))
+                held.append((record.log_ns, None))
+            else:
+                held.append((record.log_ns, record))
+            oldest = record.log_ns - window_ns
+            while held and held[0][0] < oldest:
+                _, kept = held.popleft()
+                yield kept if kept is not None else heapq.heappop(stamped)[2]
+    except BagDamage:
+        yield from _release(held, stamped)
+        raise
+    yield from _release(held, stamped)
+
+
+def _release(held: deque, stamped: list) -> Iterator[Record]:
+    while held:
+        _, kept = held.popleft()
+        yield kept if kept is not None else heapq.heappop(stamped)[2]
 
 
 class SqliteBag:

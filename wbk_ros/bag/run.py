@@ -15,7 +15,7 @@ from std_msgs.msg import String
 
 from wbk_ros.bag import parameters, report
 from wbk_ros.bag.paths import OutputPaths, PathRefused
-from wbk_ros.bag.reader import BagDamage, BagError, open_bag, Record
+from wbk_ros.bag.reader import BagDamage, BagError, in_stamp_order, open_bag, Record
 from wbk_ros.bag.sink import BagSink, resolve
 from wbk_ros.core import ConfigError, ContactDetection, ModelError, RobotModel
 from wbk_ros.pipeline import outputs
@@ -155,7 +155,8 @@ class BagRun:
             self._say_missing_wrenches()
         report_diagnostics = self._report_diagnostics
         try:
-            for record in self.bag.records(set(handlers)):
+            for record in in_stamp_order(self.bag.records(set(handlers)),
+                                         self.topics['joint_states']):
                 if tick is not None:
                     tick(record.log_ns)
                 report_diagnostics(record.log_ns)

@@ -272,6 +272,18 @@ class InputProcessor:
             return
         try:
             msg = self.joint_reader.read(data)
+        except StateError as error:
+            self._refuse_joint_state(error, receipt_ns)
+            return
+        stamp = (msg.sec, msg.nanosec)
+        stamp_ns = msg.sec * 1_000_000_000 + msg.nanosec
+        if stamp_ns == 0:
+            self.health.events['zero_stamp'] += 1
+            stamp_ns = self.clock_ns()
+            stamp = divmod(stamp_ns, 1_000_000_000)
+        if not self._check_stream(msg.names, stamp_ns, sequence):
+            return
+        try:
             update = state.set_joints(msg.names, msg.positions, msg.velocities,
                                       msg.efforts if self.joint_reader.with_efforts else None)
         except NoKnownJointsError as error:
@@ -283,13 +295,6 @@ class InputProcessor:
             return
         if update.unknown:
             self.health.note_unknown(update.unknown)
-        stamp = (msg.sec, msg.nanosec)
-        stamp_ns = msg.sec * 1_000_000_000 + msg.nanosec
-        if stamp_ns == 0:
-            self.health.events['zero_stamp'] += 1
-            stamp_ns = self.clock_ns()
-            stamp = divmod(stamp_ns, 1_000_000_000)
-        self._check_stream(msg.names, stamp_ns, sequence)
         self.last_joint_stamp_ns = stamp_ns
         for listener in self.listeners:
             listener.on_joints(stamp_ns)
@@ -330,12 +335,15 @@ class InputProcessor:
         self.last_joint_refusal = (error.reason, receipt_ns)
         self._reject(error.reason, f'joint state refused: {error}')
 
-    def _check_stream(self, names: tuple, stamp_ns: int, sequence: Optional[int]) -> None:
+    def _check_stream(self, names: tuple, stamp_ns: int, sequence: Optional[int]) -> bool:
         """
-        Judge a joint state against the last one of its own stream (its name list).
+        Judge a joint state against the last one of its own stream (its name list): take it.
 
         Publishers of subsets stamp a few ms apart; only a stream's own stamp going backwards is
-        time running back (a bag that loops, a simulator reset). Sequence gaps are losses.
+        time running back (a bag that loops, a simulator reset), and only by more than
+        odom_timeout: a message a little older than the last one of its stream came out of
+        order (a best-effort transport, a recorder's jitter) and is skipped, counted
+        `out_of_order`, since outputs must not go back in time. Sequence gaps are losses.
         """
         last_names, stream = self._last_stream
         if names is not last_names:
@@ -345,15 +353,19 @@ class InputProcessor:
                     self._streams.clear()
                 stream = self._streams[names] = _Stream(stamp_ns, sequence)
                 self._last_stream = (names, stream)
-                return
+                return True
             self._last_stream = (names, stream)
         if sequence is not None and stream.sequence is not None and sequence > stream.sequence:
             if sequence > stream.sequence + 1:
                 self.health.joint_states.lost(sequence - stream.sequence - 1)
         stream.sequence = sequence
         if stamp_ns < stream.stamp_ns:
+            if stream.stamp_ns - stamp_ns <= self.config.odom_timeout * 1e9:
+                self.health.events['out_of_order'] += 1
+                return False
             self._time_jumped_back(stamp_ns)
         stream.stamp_ns = stamp_ns
+        return True
 
     def _time_jumped_back(self, stamp_ns: int) -> None:
         self.health.events['time_jump_back'] += 1

@@ -23,7 +23,9 @@ STAMP = struct.Struct('<iI')
 """builtin_interfaces/Time: int32 sec, uint32 nanosec."""
 STAMP_BYTES = slice(STAMP_OFFSET, STAMP_OFFSET + STAMP.size)
 """Where a stamped message's stamp lies in its bytes."""
-FRAME_ID = STAMP_OFFSET + STAMP.size
+STAMP_END = STAMP_OFFSET + STAMP.size
+"""The smallest stamped message holds this many bytes."""
+FRAME_ID = STAMP_END
 """Where a stamped message's header frame_id (its length first) starts."""
 UINT32 = struct.Struct('<I')
 INT32 = struct.Struct('<i')
