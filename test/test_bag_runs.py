@@ -113,3 +113,47 @@ def test_an_unknown_contact_frame_is_refused_in_exactly_one_line(tmp_path, capsy
     bag = talos_bag(tmp_path, count=20)
     assert wbk(bag, '-o', tmp_path / 'out', '-p', 'contact_frames:=[nope]') == 1
     assert len(lines(capsys)) == 1
+
+
+def test_copy_all_puts_every_input_topic_into_the_output(tmp_path):
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from sensor_msgs.msg import Image
+    from wbk_ros.bag.sink import TYPESTORE
+    messages = motion(TALOS_MODEL, 20)
+    image = serialize_message(Image(height=2, width=3, encoding='mono8', step=3,
+                                    data=bytes(range(6))))
+    bag = tmp_path / 'in'
+    with Writer(bag, version=Writer.VERSION_LATEST, storage_plugin=StoragePlugin.MCAP) as writer:
+        kinds = {'/odom': 'nav_msgs/msg/Odometry', '/joint_states': 'sensor_msgs/msg/JointState',
+                 '/camera/image': 'sensor_msgs/msg/Image'}
+        connections = {topic: writer.add_connection(topic, kind, typestore=TYPESTORE)
+                       for topic, kind in kinds.items()}
+        for n, (log_ns, topic, data) in enumerate(messages):
+            writer.write(connections[topic], log_ns, data)
+            if n % 10 == 0:
+                writer.write(connections['/camera/image'], log_ns, image)
+    assert wbk(bag, '-o', tmp_path / 'plain', '--urdf', robot_urdf(TALOS), '--quiet') == 0
+    assert '/camera/image' not in read_bag(tmp_path / 'plain')
+    assert wbk(bag, '-o', tmp_path / 'out', '--urdf', robot_urdf(TALOS), '--copy-all',
+               '--quiet') == 0
+    out, source = read_bag(tmp_path / 'out'), read_bag(bag)
+    assert out['/camera/image'] == source['/camera/image'] and len(out['/camera/image']) == 3
+    assert out['/joint_states'] == source['/joint_states']
+    assert len(out['/wbk/link_poses']) == 20
+
+
+def test_a_bag_without_a_summary_gets_a_progress_bar_by_bytes(tmp_path, monkeypatch):
+    import sys
+    from support.mcap_files import write_mcap
+    from wbk_ros.bag import run as bag_run
+    from wbk_ros.bag.main import parse_args
+    bag = write_mcap(tmp_path / 'cut.mcap', motion(TALOS_MODEL, 100),
+                     robot_urdf(TALOS).read_text(), summary=False)
+    monkeypatch.setattr(sys.stderr, 'isatty', lambda: True, raising=False)
+    monkeypatch.setattr(bag_run, 'PROGRESS_MIN_BYTES', bag.stat().st_size)
+    run = bag_run.BagRun.prepare(parse_args([str(bag), '-o', str(tmp_path / 'out')]))
+    progress = run._progress()
+    assert isinstance(progress, bag_run.ByteProgress)
+    assert progress.bar.total == bag.stat().st_size and progress.bar.unit == 'B'
+    progress.close()
+    run.abandon()

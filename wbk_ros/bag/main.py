@@ -48,6 +48,8 @@ def parse_args(argv: list) -> argparse.Namespace:
                         help='the node namespace: outputs under <ns>/wbk/..., inputs in <ns>')
     parser.add_argument('--storage', choices=('mcap', 'sqlite3'), default='mcap',
                         help='output storage (default mcap)')
+    parser.add_argument('--copy-all', action='store_true',
+                        help='copy every topic of the input (images, /tf, IMU) into the output')
     parser.add_argument('--no-copy-inputs', action='store_true',
                         help='leave the input messages out of the output')
     parser.add_argument('--overwrite', action='store_true', help='replace an existing OUTPUT')

@@ -126,6 +126,18 @@ class McapBag:
             raise BagDamage(file.name, f'nothing could be read: {_mcap_reason(error)}')
         return topics
 
+    def definition(self, topic: str) -> str:
+        """Return the message definition the files' schema gives a topic ('' where none)."""
+        for file in self.files:
+            summary = _summary(file)
+            if summary is None:
+                continue
+            for channel in summary.channels.values():
+                schema = summary.schemas.get(channel.schema_id)
+                if channel.topic == topic and schema is not None:
+                    return schema.data.decode(errors='replace')
+        return ''
+
     def message_count(self, topics: set) -> tuple:
         """(messages of `topics`, seconds of log time) from the summaries; (None, 0) if cut."""
         count, start, end = 0, None, None
@@ -347,6 +359,10 @@ class SqliteBag:
         for file in self.files:
             topics.update(self._query(file, 'SELECT name, type FROM topics'))
         return topics
+
+    def definition(self, topic: str) -> str:
+        """Return '' : a sqlite3 bag keeps no message definitions."""
+        return ''
 
     def message_count(self, topics: set) -> tuple:
         """(messages of `topics`, seconds of log time) of every file."""

@@ -35,6 +35,36 @@ DIAGNOSTICS_PERIOD_NS = 1_000_000_000
 """The node's diagnostics period, in log time."""
 PROGRESS_MIN_SECONDS = 5.0
 """Bags shorter than this [s of log time] get no progress bar."""
+PROGRESS_MIN_BYTES = 8 << 20
+"""Bags without a summary smaller than this get no progress bar."""
+
+
+class MessageProgress:
+    """A progress bar counting messages."""
+
+    def __init__(self, bar):
+        self.bar = bar
+
+    def update(self, record: Record) -> None:
+        """Count one message."""
+        self.bar.update(1)
+
+    def close(self) -> None:
+        """End the bar."""
+        self.bar.close()
+
+
+class ByteProgress(MessageProgress):
+    """A progress bar counting the bytes of the messages handed over."""
+
+    def update(self, record: Record) -> None:
+        """Count the message's bytes."""
+        self.bar.update(len(record.data))
+
+    def close(self) -> None:
+        """Fill the bar (the files' framing and skipped topics count too), then end it."""
+        self.bar.update(max(self.bar.total - self.bar.n, 0))
+        self.bar.close()
 
 
 class Refused(Exception):
@@ -148,6 +178,7 @@ class BagRun:
         for topic, frame in self.wrenches.items():
             handlers[topic] = self._wrench_handler(frame)
         copies = {} if not self.options.no_copy_inputs else None
+        read = set(handlers) | (set(self.bag.topics()) if self.options.copy_all else set())
         events, write, at = self.events, self.sink.write, self.sink.at
         tick = self._tick_rate if self.processor.config.publish_rate > 0 else None
         progress = self._progress()
@@ -155,8 +186,7 @@ class BagRun:
             self._say_missing_wrenches()
         report_diagnostics = self._report_diagnostics
         try:
-            for record in in_stamp_order(self.bag.records(set(handlers)),
-                                         self.topics['joint_states']):
+            for record in in_stamp_order(self.bag.records(read), self.topics['joint_states']):
                 if tick is not None:
                     tick(record.log_ns)
                 report_diagnostics(record.log_ns)
@@ -165,14 +195,16 @@ class BagRun:
                     connection = copies.get(record.topic)
                     if connection is None:
                         connection = copies[record.topic] = self.sink.connection(
-                            record.topic, record.msgtype)
+                            record.topic, record.msgtype, self.bag.definition(record.topic))
                     write(connection, record.log_ns, record.data)
-                handlers[record.topic](record)
+                handler = handlers.get(record.topic)
+                if handler is not None:
+                    handler(record)
                 if events.damaged:
                     raise BagDamage(f'{record.topic} at log time {record.log_ns}',
                                     'a message that is not whole CDR of its type')
                 if progress is not None:
-                    progress.update(1)
+                    progress.update(record)
         except BagDamage as damage:
             return damage
         finally:
@@ -246,11 +278,25 @@ class BagRun:
             self._next_tick += period
 
     def _progress(self):
-        total, seconds = self.bag.message_count({*self.topics.values(), *self.wrenches})
-        if self.options.quiet or not sys.stderr.isatty() or seconds < PROGRESS_MIN_SECONDS:
+        """
+        Return a progress bar on a terminal: by messages from the summary, else by bytes.
+
+        A bag without a summary (cut short) counts the bytes of the messages handed over
+        against the size of its files. Short bags get none.
+        """
+        if self.options.quiet or not sys.stderr.isatty():
             return None
         from tqdm import tqdm
-        return tqdm(total=total, unit='msg', desc='wbk_bag', file=sys.stderr)
+        total, seconds = self.bag.message_count({*self.topics.values(), *self.wrenches})
+        if total is None:
+            size = sum(file.stat().st_size for file in self.bag.files)
+            if size < PROGRESS_MIN_BYTES:
+                return None
+            return ByteProgress(tqdm(total=size, unit='B', unit_scale=True, desc='wbk_bag',
+                                     file=sys.stderr))
+        if seconds < PROGRESS_MIN_SECONDS:
+            return None
+        return MessageProgress(tqdm(total=total, unit='msg', desc='wbk_bag', file=sys.stderr))
 
     def abandon(self) -> None:
         """Drop the staged output: the run ends without one."""

@@ -3,12 +3,14 @@
 """The bag tool's Sink: each output a connection of a rosbags writer, written at log time."""
 
 from rosbags.rosbag2 import Writer
-from rosbags.typesys import get_typestore, Stores
+from rosbags.typesys import get_typestore, Stores, TypesysError
 
 from wbk_ros.pipeline.outputs import Output, Sender
 
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 """Message definitions written with each connection, so the bag opens anywhere."""
+UNKNOWN_HASH = 'RIHS01_' + '0' * 64
+"""The type hash of a copied message type rosbags' typestore does not know."""
 BATCH = 4096
 """Messages held before they are written together, in order (about 4 MB for Talos)."""
 
@@ -57,12 +59,21 @@ class BagSink:
             write(connection, log_ns, data)
         self._held.clear()
 
-    def connection(self, topic: str, msgtype: str):
-        """Return the writer's connection of a topic, added on first use."""
+    def connection(self, topic: str, msgtype: str, definition: str = ''):
+        """
+        Return the writer's connection of a topic, added on first use.
+
+        Its message definition comes from rosbags' typestore; a type it lacks (a robot's own
+        messages, copied with --copy-all) takes the input's `definition`.
+        """
         connection = self._connections.get(topic)
         if connection is None:
-            connection = self._connections[topic] = self._writer.add_connection(
-                topic, msgtype, typestore=TYPESTORE)
+            try:
+                connection = self._writer.add_connection(topic, msgtype, typestore=TYPESTORE)
+            except TypesysError:
+                connection = self._writer.add_connection(topic, msgtype, msgdef=definition,
+                                                         rihs01=UNKNOWN_HASH)
+            self._connections[topic] = connection
         return connection
 
     def add(self, output: Output) -> Sender:
