@@ -8,7 +8,7 @@ import struct
 import subprocess
 import sys
 
-from geometry_msgs.msg import PoseArray
+from geometry_msgs.msg import PointStamped, PoseArray
 import numpy as np
 import pytest
 from rclpy.qos import QoSProfile
@@ -209,12 +209,11 @@ def test_report_png_has_a_panel_per_contact_and_csv_holds_the_bag_numbers(tmp_pa
     assert len(rows) == len(out['/wbk/contact_residual']) == 200
     for row, (log_ns, residual), (_, com) in zip(rows, out['/wbk/contact_residual'],
                                                  out['/wbk/com']):
-        values = np.frombuffer(residual[-8 * 6:], dtype='<f8')
+        values = deserialize_message(residual, Float64MultiArray).data.tolist()
+        point = deserialize_message(com, PointStamped).point
         assert int(row['log_time_ns']) == log_ns
-        assert [float(row[f'{c}.{a}']) for c in contacts for a in ('vx', 'vy', 'vz')] == \
-            values.tolist()
-        assert [float(row[f'com.{a}']) for a in 'xyz'] == np.frombuffer(
-            com[-24:], dtype='<f8').tolist()
+        assert [float(row[f'{c}.{a}']) for c in contacts for a in ('vx', 'vy', 'vz')] == values
+        assert [float(row[f'com.{a}']) for a in 'xyz'] == [point.x, point.y, point.z]
     norms = np.linalg.norm(np.array([[float(row[f'{c}.{a}']) for a in ('vx', 'vy', 'vz')]
                                      for row in rows for c in contacts]), axis=1)
     assert summary[0].endswith('slip events') or 'slip events:' in summary[0]

@@ -1,11 +1,19 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""What wbk_bag reports of a run: per-update numbers, slip events, a CSV and a PNG."""
+"""
+What wbk_bag reports of a run, in memory that does not grow with the bag.
+
+CSV rows go to disk as the updates come; the plot keeps, per pixel column, the minimum and
+maximum of each series (as plotting tools decimate), so an hour-long bag needs what a minute
+does. Time in contact and slip events are summed as the updates come. A gap in the updates
+(longer than `gap_s`) is a gap in the plot and no time in contact.
+"""
 
 import csv
 from dataclasses import dataclass, field
+import math
 from pathlib import Path
-from typing import Sequence
+from typing import Optional, Sequence
 
 import numpy as np
 
@@ -14,6 +22,12 @@ from wbk_ros.core.contacts import IN_CONTACT
 PANEL_INCHES = (10.0, 2.2)
 """Width and height of one panel [in]."""
 DPI = 100
+COLUMNS = int(PANEL_INCHES[0] * DPI)
+"""Pixel columns of a panel: the plot keeps at most twice as many buckets."""
+FIRST_BUCKET_NS = 1_000_000
+"""Width of a bucket until the run outgrows 2 x COLUMNS of them; it then doubles."""
+LISTED_EVENTS = 10
+"""Slip events listed by time in the summary; the rest are counted."""
 
 
 @dataclass(frozen=True)
@@ -26,101 +40,161 @@ class SlipEvent:
 
 
 @dataclass
-class RunRecord:
-    """The numbers of every update, in log-time order."""
+class ContactTally:
+    """One contact's time in contact, worst stance speed and slip events, summed online."""
 
-    contact_frames: tuple
-    slip_threshold: float
-    times_ns: list = field(default_factory=list)
-    residuals: list = field(default_factory=list)
-    """Per update with velocities (the only ones kept), (contacts, rows) J_c v."""
-    com: list = field(default_factory=list)
-    com_velocity: list = field(default_factory=list)
-    states: list = field(default_factory=list)
-    """Per update, each contact's state (1 in contact, 0 not, 2 unknown)."""
+    in_contact_s: float = 0.0
+    worst: float = -math.inf
+    events: list = field(default_factory=list)
+    """The first LISTED_EVENTS slip events."""
+    event_count: int = 0
+    run: Optional[list] = None
+    """[start s, peak] of the slip event under way."""
+
+    def end_run(self, at_s: float) -> None:
+        """Close the slip event under way at `at_s`."""
+        if self.run is not None:
+            self.event_count += 1
+            if len(self.events) < LISTED_EVENTS:
+                self.events.append(SlipEvent(self.run[0], at_s - self.run[0], self.run[1]))
+            self.run = None
+
+
+class Decimated:
+    """Per time bucket, the minimum and maximum of each series and whether all stood."""
+
+    def __init__(self, series: int, contacts: int):
+        self.width_ns = FIRST_BUCKET_NS
+        self.low = np.full((2 * COLUMNS, series), np.inf)
+        self.high = np.full((2 * COLUMNS, series), -np.inf)
+        self.standing = np.ones((2 * COLUMNS, contacts), dtype=bool)
+        self.filled = np.zeros(2 * COLUMNS, dtype=bool)
+
+    def add(self, since_ns: int, values: np.ndarray, standing: np.ndarray) -> None:
+        """Fold one update's values in, `since_ns` after the first update."""
+        bucket = since_ns // self.width_ns
+        while bucket >= len(self.filled):
+            self._halve()
+            bucket = since_ns // self.width_ns
+        np.minimum(self.low[bucket], values, out=self.low[bucket])
+        np.maximum(self.high[bucket], values, out=self.high[bucket])
+        self.standing[bucket] &= standing
+        self.filled[bucket] = True
+
+    def _halve(self) -> None:
+        """Merge buckets pairwise: twice as wide, half as many in use."""
+        half = len(self.filled) // 2
+        self.low[:half] = np.minimum(self.low[0::2], self.low[1::2])
+        self.high[:half] = np.maximum(self.high[0::2], self.high[1::2])
+        self.standing[:half] = self.standing[0::2] & self.standing[1::2]
+        self.filled[:half] = self.filled[0::2] | self.filled[1::2]
+        self.low[half:], self.high[half:] = np.inf, -np.inf
+        self.standing[half:], self.filled[half:] = True, False
+        self.width_ns *= 2
+
+    def envelope(self) -> tuple:
+        """Return (seconds, low, high, standing) of the buckets up to the last one filled."""
+        used = int(np.flatnonzero(self.filled)[-1]) + 1 if self.filled.any() else 0
+        seconds = np.arange(used) * self.width_ns * 1e-9
+        low, high = self.low[:used].copy(), self.high[:used].copy()
+        low[~self.filled[:used]] = high[~self.filled[:used]] = np.nan
+        return seconds, low, high, self.standing[:used]
+
+
+class RunRecord:
+    """The numbers of every update, taken in log-time order: CSV rows, tallies, the plot."""
+
+    def __init__(self, contact_frames: Sequence[str], slip_threshold: float, rows: int,
+                 csv_path: Optional[Path] = None, gap_s: float = 0.1):
+        self.contact_frames = tuple(contact_frames)
+        self.slip_threshold = slip_threshold
+        self.rows = rows
+        self.gap_ns = int(gap_s * 1e9)
+        """Updates further apart than this leave a gap: no time in contact across it."""
+        self.tallies = [ContactTally() for _ in self.contact_frames]
+        self.updates = 0
+        self.plot = Decimated(len(self.contact_frames) + 4, len(self.contact_frames))
+        """Series: each contact's |J_c v|, CoM height, CoM velocity x, y, z."""
+        self._first_ns: Optional[int] = None
+        self._last: Optional[tuple] = None
+        """(log time, in contact flags) of the last update."""
+        self._csv_path = csv_path
+        self._csv_stream = open(csv_path, 'w', newline='') if csv_path else None
+        self._csv = csv.writer(self._csv_stream) if csv_path else None
+        if self._csv is not None:
+            self._csv.writerow(self._header())
+
+    def _header(self) -> list:
+        axes = ('vx', 'vy', 'vz', 'wx', 'wy', 'wz')[:self.rows]
+        return (['log_time_ns'] + [f'{frame}.{axis}' for frame in self.contact_frames
+                                   for axis in axes]
+                + [f'{frame}.state' for frame in self.contact_frames]
+                + ['com.x', 'com.y', 'com.z', 'com_velocity.x', 'com_velocity.y',
+                   'com_velocity.z'])
 
     def add(self, log_ns: int, residual: np.ndarray, com: np.ndarray,
-            com_velocity: np.ndarray, states: np.ndarray) -> None:
-        """Keep copies of one update's numbers."""
-        self.times_ns.append(log_ns)
-        self.residuals.append(np.array(residual))
-        self.com.append(np.array(com))
-        self.com_velocity.append(np.array(com_velocity))
-        self.states.append(np.array(states))
+            com_velocity: np.ndarray, states: Sequence[int]) -> None:
+        """Take one update's numbers: (contacts, rows) J_c v, CoM, its velocity, states."""
+        if self._csv is not None:
+            self._csv.writerow([log_ns, *map(repr, residual.reshape(-1).tolist()), *states,
+                                *map(repr, com.tolist()), *map(repr, com_velocity.tolist())])
+        if self._first_ns is None:
+            self._first_ns = log_ns
+        seconds = (log_ns - self._first_ns) * 1e-9
+        norms = np.linalg.norm(residual.reshape(len(self.contact_frames), -1), axis=1)
+        standing = np.array([state == IN_CONTACT for state in states], dtype=bool)
+        self._tally(log_ns, seconds, norms.tolist(), standing.tolist())
+        self.plot.add(log_ns - self._first_ns, np.concatenate(
+            (np.maximum(norms, 1e-12), com[2:3], com_velocity)), standing)
+        self.updates += 1
 
-    def in_contact(self) -> np.ndarray:
-        """Return the (updates, contacts) flags: in contact at that update."""
-        if not self.states:
-            return np.zeros((0, len(self.contact_frames)), dtype=bool)
-        return np.array(self.states) == IN_CONTACT
+    def _tally(self, log_ns: int, seconds: float, norms: list, standing: list) -> None:
+        last = self._last
+        gap = last is not None and log_ns - last[0] > self.gap_ns
+        for c, tally in enumerate(self.tallies):
+            if last is not None and not gap and last[1][c]:
+                tally.in_contact_s += (log_ns - last[0]) * 1e-9
+            if gap:
+                tally.end_run((last[0] - self._first_ns) * 1e-9)
+            norm, stands = norms[c], standing[c]
+            if stands and math.isfinite(norm):
+                tally.worst = max(tally.worst, norm)
+            if stands and norm > self.slip_threshold:
+                if tally.run is None:
+                    tally.run = [seconds, norm]
+                tally.run[1] = max(tally.run[1], norm)
+            else:
+                tally.end_run(seconds)
+        self._last = (log_ns, standing)
 
-    def contact_seconds(self, contact: int) -> float:
-        """Return the time [s] a contact spent in contact: each update holds until the next."""
-        seconds = self.seconds()
-        held = np.diff(seconds, append=seconds[-1] if len(seconds) else 0.0)
-        return float(held[self.in_contact()[:, contact]].sum())
+    def close(self) -> None:
+        """End the slip events under way at the last update, and the CSV file."""
+        if self._last is not None:
+            for tally in self.tallies:
+                tally.end_run((self._last[0] - self._first_ns) * 1e-9)
+        if self._csv_stream is not None:
+            self._csv_stream.close()
 
-    def seconds(self) -> np.ndarray:
-        """Return update times [s] from the first update."""
-        times = np.array(self.times_ns, dtype=np.int64)
-        return (times - times[0]) * 1e-9 if len(times) else np.zeros(0)
-
-    def norms(self) -> np.ndarray:
-        """Return the (updates, contacts) |J_c v| [m/s]."""
-        if not self.residuals:
-            return np.zeros((0, len(self.contact_frames)))
-        return np.linalg.norm(np.array(self.residuals), axis=2)
-
-    def slip_events(self, contact: int) -> list:
-        """Return the runs of one contact in contact and above slip_threshold."""
-        seconds, norms = self.seconds(), self.norms()[:, contact]
-        fast = (norms > self.slip_threshold) & self.in_contact()[:, contact]
-        events, start = [], None
-        for i, slipping in enumerate(np.append(fast, False)):
-            if slipping and start is None:
-                start = i
-            elif not slipping and start is not None:
-                end = min(i, len(seconds) - 1)
-                events.append(SlipEvent(seconds[start], seconds[end] - seconds[start],
-                                        float(norms[start:i].max())))
-                start = None
-        return events
+    def discard(self) -> None:
+        """Close and remove the CSV file: the run ended without an output."""
+        self.close()
+        if self._csv_path is not None:
+            self._csv_path.unlink(missing_ok=True)
 
 
 def summary_lines(record: RunRecord) -> list:
     """One line per contact: time in contact, worst stance slip, slip events."""
-    norms, stance = record.norms(), record.in_contact()
     lines = []
-    for c, frame in enumerate(record.contact_frames):
-        valid = norms[:, c][np.isfinite(norms[:, c]) & stance[:, c]]
-        worst = f'{valid.max():.3g} m/s' if len(valid) else 'n/a'
-        events = record.slip_events(c)
+    for frame, tally in zip(record.contact_frames, record.tallies):
+        worst = f'{tally.worst:.3g} m/s' if math.isfinite(tally.worst) else 'n/a'
         listed = ', '.join(f'{e.start_s:.3f} s for {e.duration_s:.3f} s (peak {e.peak:.3g} m/s)'
-                           for e in events[:10])
-        more = f' and {len(events) - 10} more' if len(events) > 10 else ''
-        lines.append(f'{frame}: in contact {record.contact_seconds(c):.3f} s, '
-                     f'worst stance slip {worst}, '
-                     f'{len(events)} slip events' + (f': {listed}{more}' if events else ''))
+                           for e in tally.events)
+        more = (f' and {tally.event_count - len(tally.events)} more'
+                if tally.event_count > len(tally.events) else '')
+        events = f': {listed}{more}' if tally.event_count else ''
+        lines.append(f'{frame}: in contact {tally.in_contact_s:.3f} s, worst stance slip {worst}, '
+                     f'{tally.event_count} slip events{events}')
     return lines
-
-
-def write_csv(record: RunRecord, path: Path) -> None:
-    """Write one row per update: log time, J_c v and state of each contact, CoM, its velocity."""
-    rows = record.residuals[0].shape[1] if record.residuals else 0
-    header = ['log_time_ns']
-    header += [f'{frame}.{axis}' for frame in record.contact_frames
-               for axis in ('vx', 'vy', 'vz', 'wx', 'wy', 'wz')[:rows]]
-    header += [f'{frame}.state' for frame in record.contact_frames]
-    header += ['com.x', 'com.y', 'com.z', 'com_velocity.x', 'com_velocity.y', 'com_velocity.z']
-    with open(path, 'w', newline='') as stream:
-        writer = csv.writer(stream)
-        writer.writerow(header)
-        for log_ns, residual, states, com, velocity in zip(
-                record.times_ns, record.residuals, record.states, record.com,
-                record.com_velocity):
-            writer.writerow([log_ns, *map(repr, residual.reshape(-1).tolist()),
-                             *states.tolist(), *map(repr, com.tolist()),
-                             *map(repr, velocity.tolist())])
 
 
 def panel_count(contact_frames: Sequence[str]) -> int:
@@ -132,7 +206,8 @@ def write_png(record: RunRecord, path: Path) -> None:
     """
     Plot |J_c v| per contact on a log axis with slip_threshold, then CoM height and speed.
 
-    Updates in which a contact is not in contact (or unknown) are shaded grey.
+    Each pixel column shows the range of its updates; buckets where a contact was not in
+    contact (or unknown) are shaded grey; gaps stay empty.
     """
     import matplotlib
     matplotlib.use('Agg')
@@ -141,25 +216,33 @@ def write_png(record: RunRecord, path: Path) -> None:
     panels = panel_count(record.contact_frames)
     figure, axes = plt.subplots(panels, 1, sharex=True, dpi=DPI, figsize=(
         PANEL_INCHES[0], PANEL_INCHES[1] * panels))
-    seconds, norms, stance = record.seconds(), record.norms(), record.in_contact()
+    seconds, low, high, standing = record.plot.envelope()
+    contacts = len(record.contact_frames)
     for c, frame in enumerate(record.contact_frames):
         axis = axes[c]
-        axis.fill_between(seconds, 0, 1, where=~stance[:, c], color='0.9', step='post',
+        axis.fill_between(seconds, 0, 1, where=~standing[:, c], color='0.9', step='post',
                           transform=axis.get_xaxis_transform(), label='not in contact')
-        axis.semilogy(seconds, np.maximum(norms[:, c], 1e-12), lw=0.8, label='|J_c v|')
+        _range(axis, seconds, low[:, c], high[:, c], label='|J_c v|')
+        axis.set_yscale('log')
         axis.axhline(record.slip_threshold, color='tab:red', ls='--', lw=0.8,
                      label='slip_threshold')
         axis.set_ylabel(f'{frame}\n[m/s]')
         axis.legend(loc='upper right', fontsize='small')
-    com = np.array(record.com).reshape(-1, 3)
-    velocity = np.array(record.com_velocity).reshape(-1, 3)
-    axes[-2].plot(seconds, com[:, 2], lw=0.8)
+    _range(axes[-2], seconds, low[:, contacts], high[:, contacts])
     axes[-2].set_ylabel('CoM z [m]')
     for i, label in enumerate('xyz'):
-        axes[-1].plot(seconds, velocity[:, i], lw=0.8, label=label)
+        _range(axes[-1], seconds, low[:, contacts + 1 + i], high[:, contacts + 1 + i],
+               label=label)
     axes[-1].set_ylabel('CoM velocity\n[m/s]')
     axes[-1].legend(loc='upper right', fontsize='small')
     axes[-1].set_xlabel('time [s]')
     figure.tight_layout()
     figure.savefig(path, dpi=DPI)
     plt.close(figure)
+
+
+def _range(axis, seconds: np.ndarray, low: np.ndarray, high: np.ndarray, **style) -> None:
+    """Draw each bucket's range as a vertical stroke joined to the next: NaN leaves a gap."""
+    xs = np.repeat(seconds, 2)
+    ys = np.column_stack((low, high)).reshape(-1)
+    axis.plot(xs, ys, lw=0.8, **style)

@@ -129,7 +129,9 @@ class BagRun:
                                         ThrottledLog(logging.getLogger('wbk_bag')))
         self._next_tick: Optional[int] = None
         """Log time of the next publish_rate tick."""
-        self.record = (report.RunRecord(config.contact_frames, config.slip_threshold)
+        self.record = (report.RunRecord(config.contact_frames, config.slip_threshold,
+                                        config.contact_model.rows, options.csv,
+                                        config.odom_timeout)
                        if options.report or options.csv else None)
         self.events = RunEvents(self.record, config.contact_model.rows)
         self.processor.add_listener(self.events)
@@ -301,6 +303,8 @@ class BagRun:
     def abandon(self) -> None:
         """Drop the staged output: the run ends without one."""
         self.writer.close()
+        if self.record is not None:
+            self.record.discard()
         self.paths.abandon()
 
     def finish(self) -> Optional[str]:
@@ -313,8 +317,7 @@ class BagRun:
         self.writer.close()
         self.paths.commit()
         if self.record is not None:
-            if self.options.csv:
-                report.write_csv(self.record, self.options.csv)
+            self.record.close()
             if self.options.report:
                 report.write_png(self.record, self.options.report)
             if not self.options.quiet:
