@@ -223,3 +223,21 @@ def test_remapping_joint_states(workspace):
         assert '/joint_states' not in names
     finally:
         assert node.stop() == 0
+
+
+@pytest.mark.slow
+def test_console_scripts_find_their_files_from_a_plain_pip_install(tmp_path):
+    prefix = tmp_path / 'prefix'
+    subprocess.run([sys.executable, '-m', 'pip', 'install', '--quiet', '--no-deps',
+                    '--no-build-isolation', '--prefix', str(prefix), str(PACKAGE_DIR)],
+                   check=True, capture_output=True, timeout=300)
+    site = next(prefix.glob('lib/python*/site-packages'))
+    env = {**os.environ, 'PYTHONPATH': str(site)}
+    found = subprocess.run([sys.executable, '-c', 'import wbk_ros; print(wbk_ros.__file__)'],
+                           env=env, capture_output=True, text=True, check=True, cwd=tmp_path)
+    assert found.stdout.startswith(str(site)), found.stdout
+    result = subprocess.run([str(prefix / 'bin' / 'wbk_demo'), '--record', 'demo_bag',
+                             '--duration', '0.2'], env=env, cwd=tmp_path, capture_output=True,
+                            text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert (tmp_path / 'demo_bag' / 'metadata.yaml').is_file()
