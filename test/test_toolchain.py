@@ -227,11 +227,12 @@ def test_remapping_joint_states(workspace):
 
 @pytest.mark.slow
 def test_console_scripts_find_their_files_from_a_plain_pip_install(tmp_path):
-    prefix = tmp_path / 'prefix'
+    """Install into a folder of its own (--target leaves the environment's install alone)."""
+    site = tmp_path / 'target'
     subprocess.run([sys.executable, '-m', 'pip', 'install', '--quiet', '--no-deps',
-                    '--no-build-isolation', '--prefix', str(prefix), str(PACKAGE_DIR)],
+                    '--no-build-isolation', '--target', str(site), str(PACKAGE_DIR)],
                    check=True, capture_output=True, timeout=300)
-    site = next(prefix.glob('lib/python*/site-packages'))
+    prefix = site
     env = {**os.environ, 'PYTHONPATH': str(site)}
     found = subprocess.run([sys.executable, '-c', 'import wbk_ros; print(wbk_ros.__file__)'],
                            env=env, capture_output=True, text=True, check=True, cwd=tmp_path)

@@ -4,8 +4,8 @@
 Files installed with the package: config/ in share/wbk_ros, found the way it was installed.
 
 colcon (a ROS install) registers the share folder in the ament index; pip puts it under the
-install prefix the package itself lies in (`<prefix>/lib/pythonX.Y/site-packages/wbk_ros`);
-a source tree keeps config/ beside the package.
+install prefix the package itself lies in (`<prefix>/lib/pythonX.Y/site-packages/wbk_ros`),
+or beside the package with --target; a source tree keeps config/ beside the package.
 """
 
 from pathlib import Path
@@ -24,7 +24,9 @@ def config_dirs() -> Iterator[Path]:
         yield Path(get_package_share_directory('wbk_ros')) / 'config'
     except (LookupError, OSError, ValueError):
         pass
-    yield PACKAGE_DIR.parents[3] / SHARE
+    if len(PACKAGE_DIR.parents) > 3:
+        yield PACKAGE_DIR.parents[3] / SHARE
+    yield PACKAGE_DIR.parent / SHARE
     yield Path(sys.prefix) / SHARE
     yield PACKAGE_DIR.parent / 'config'
 

@@ -32,6 +32,14 @@ def _absolute(namespace: str) -> str:
     return '/' + namespace.strip('/') if namespace.strip('/') else ''
 
 
+def _rate(text: str) -> float:
+    """Return a rate [Hz] >= 0."""
+    value = float(text)
+    if not value >= 0.0:
+        raise argparse.ArgumentTypeError(f'a rate must be >= 0, got {text}')
+    return value
+
+
 def parse_args(argv: list) -> argparse.Namespace:
     parser = _Parser(prog='wbk_bag', description=__doc__.split('\n\n')[0].strip())
     parser.add_argument('input', type=Path, help='rosbag2 directory, or a single .mcap file')
@@ -48,6 +56,8 @@ def parse_args(argv: list) -> argparse.Namespace:
                         help='the node namespace: outputs under <ns>/wbk/..., inputs in <ns>')
     parser.add_argument('--storage', choices=('mcap', 'sqlite3'), default='mcap',
                         help='output storage (default mcap)')
+    parser.add_argument('--tf', type=_rate, default=30.0, metavar='RATE',
+                        help='write /tf and /tf_static at RATE Hz of log time (0: off)')
     parser.add_argument('--copy-all', action='store_true',
                         help='copy every topic of the input (images, /tf, IMU) into the output')
     parser.add_argument('--no-copy-inputs', action='store_true',

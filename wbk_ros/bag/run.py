@@ -17,7 +17,9 @@ from wbk_ros.bag import parameters, report
 from wbk_ros.bag.paths import OutputPaths, PathRefused
 from wbk_ros.bag.reader import BagDamage, BagError, in_stamp_order, open_bag, Record
 from wbk_ros.bag.sink import BagSink, resolve
+from wbk_ros.bag.tf import LATCHED, TF_TYPE, TransformWriter
 from wbk_ros.core import ConfigError, ContactDetection, ModelError, RobotModel
+from wbk_ros.core.description import read_description_file
 from wbk_ros.pipeline import outputs
 from wbk_ros.pipeline.config import Config, config_from_values
 from wbk_ros.pipeline.diagnostics import diagnostics_message, take_snapshot
@@ -136,6 +138,14 @@ class BagRun:
         self.events = RunEvents(self.record, config.contact_model.rows)
         self.processor.add_listener(self.events)
         self._send_diagnostics = self.sink.add(outputs.DIAGNOSTICS)
+        self.description_xml = ''
+        """The URDF the parameters or --urdf gave, written as /robot_description with --tf."""
+        self._description_copy = None
+        """The connection the bag's own description is copied on (--tf, inputs not copied)."""
+        self._pending_description: Optional[tuple] = None
+        """(connection, bytes) of the description to write at the first record's log time."""
+        if options.tf > 0:
+            self.processor.add_listener(self._transform_writer(options.tf))
         self._node_name = f'{options.namespace.rstrip("/")}/wbk'
         self._next_report: Optional[int] = None
         """Log time of the next /diagnostics report."""
@@ -165,6 +175,9 @@ class BagRun:
         model = _model(config, topics, available)
         run = cls(options, config, bag, topics, paths, notes)
         if model is not None:
+            run.description_xml = config.robot_description or read_description_file(
+                config.urdf_path)
+        if model is not None:
             try:
                 run.processor.use_model(model)
             except DOES_NOT_FIT as error:
@@ -180,6 +193,8 @@ class BagRun:
         for topic, frame in self.wrenches.items():
             handlers[topic] = self._wrench_handler(frame)
         copies = {} if not self.options.no_copy_inputs else None
+        if self.options.tf > 0:
+            self._copy_description(copies)
         read = set(handlers) | (set(self.bag.topics()) if self.options.copy_all else set())
         events, write, at = self.events, self.sink.write, self.sink.at
         tick = self._tick_rate if self.processor.config.publish_rate > 0 else None
@@ -193,6 +208,10 @@ class BagRun:
                     tick(record.log_ns)
                 report_diagnostics(record.log_ns)
                 at(record.log_ns)
+                if self._pending_description is not None:
+                    write(*self._pending_description[:1], record.log_ns,
+                          self._pending_description[1])
+                    self._pending_description = None
                 if copies is not None:
                     connection = copies.get(record.topic)
                     if connection is None:
@@ -213,6 +232,27 @@ class BagRun:
             if progress is not None:
                 progress.close()
         return None
+
+    def _copy_description(self, copies: Optional[dict]) -> None:
+        """Make sure the output holds /robot_description, for viewers of its /tf."""
+        topic = self.topics['robot_description']
+        if self.description_xml:
+            connection = self.sink.connection(topic, INPUT_TYPES['robot_description'],
+                                              qos=(LATCHED,))
+            self._pending_description = (connection, serialize_message(
+                String(data=self.description_xml)))
+        elif copies is None:
+            self._description_copy = self.sink.connection(
+                topic, INPUT_TYPES['robot_description'], qos=(LATCHED,))
+
+    def _transform_writer(self, rate: float) -> TransformWriter:
+        sink = self.sink
+        tf = sink.connection('/tf', TF_TYPE)
+        static = sink.connection('/tf_static', TF_TYPE, qos=(LATCHED,))
+        return TransformWriter(rate, lambda data: sink.write(tf, sink.log_ns, data),
+                               lambda data: sink.write(static, sink.log_ns, data),
+                               lambda: self.processor.world_frame,
+                               lambda: self.processor.state.base_frame)
 
     def _joint_state(self, record: Record) -> None:
         self.events.joint_states += 1
@@ -239,6 +279,8 @@ class BagRun:
         return lambda record: on_wrench(frame, record.data, record.log_ns)
 
     def _description(self, record: Record) -> None:
+        if self._description_copy is not None:
+            self.sink.write(self._description_copy, record.log_ns, record.data)
         if self.processor.config.robot_description or self.processor.config.urdf_path:
             return
         try:

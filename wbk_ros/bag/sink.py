@@ -59,7 +59,7 @@ class BagSink:
             write(connection, log_ns, data)
         self._held.clear()
 
-    def connection(self, topic: str, msgtype: str, definition: str = ''):
+    def connection(self, topic: str, msgtype: str, definition: str = '', qos: tuple = ()):
         """
         Return the writer's connection of a topic, added on first use.
 
@@ -69,10 +69,12 @@ class BagSink:
         connection = self._connections.get(topic)
         if connection is None:
             try:
-                connection = self._writer.add_connection(topic, msgtype, typestore=TYPESTORE)
+                connection = self._writer.add_connection(topic, msgtype, typestore=TYPESTORE,
+                                                         offered_qos_profiles=qos)
             except TypesysError:
                 connection = self._writer.add_connection(topic, msgtype, msgdef=definition,
-                                                         rihs01=UNKNOWN_HASH)
+                                                         rihs01=UNKNOWN_HASH,
+                                                         offered_qos_profiles=qos)
             self._connections[topic] = connection
         return connection
 

@@ -59,7 +59,8 @@ class RobotModel:
     """
 
     def __init__(self, pin_model: pin.Model, floating_base: bool,
-                 coupling: Optional[MimicCoupling] = None, joint_types: Optional[dict] = None):
+                 coupling: Optional[MimicCoupling] = None, joint_types: Optional[dict] = None,
+                 urdf_joints: tuple = ()):
         self.pin_model = pin_model
         self.floating_base = floating_base
         self.coupling = coupling
@@ -76,6 +77,8 @@ class RobotModel:
         self._classify_joints(joint_types or {})
         self.joint_names: tuple = tuple(self.joint_slots)
         """Movable joints that JointState must provide (mimic joints excluded), model order."""
+        self.urdf_joints: tuple = urdf_joints
+        """(joint, type, parent link, child link) of every URDF joint, in file order."""
         self.mass: float = pin.computeTotalMass(pin_model)
         """Total mass [kg] from the URDF's <inertial> tags; 0 where it has none (no CoM)."""
 
@@ -97,7 +100,12 @@ class RobotModel:
             coupling = MimicCoupling(pin_model, description.mimics)
         else:
             _restore_joint_names(pin_model, late)
-        return cls(pin_model, floating_base, coupling, description.joint_types)
+        urdf_joints = tuple((joint.get('name'), joint.get('type', ''),
+                             joint.find('parent').get('link'), joint.find('child').get('link'))
+                            for joint in description.root.findall('joint')
+                            if joint.find('parent') is not None
+                            and joint.find('child') is not None)
+        return cls(pin_model, floating_base, coupling, description.joint_types, urdf_joints)
 
     @classmethod
     def from_file(cls, path: 'str | os.PathLike', floating_base: bool = True) -> 'RobotModel':

@@ -1,0 +1,69 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""wbk_bag --tf: the robot moving in /tf and /tf_static, its description copied."""
+from geometry_msgs.msg import PoseArray
+import numpy as np
+import pinocchio as pin
+from rclpy.serialization import deserialize_message
+from rosbags.rosbag2 import Reader
+from std_msgs.msg import String
+from support.bag_files import motion, read_bag, write_bag
+from support.robots import robot_urdf, TALOS
+from test_bag import run
+from wbk_ros.bag.sink import TYPESTORE
+from wbk_ros.core import RobotModel
+import yaml
+
+MODEL = RobotModel.from_file(robot_urdf(TALOS))
+URDF = robot_urdf(TALOS).read_text()
+TF = 'tf2_msgs/msg/TFMessage'
+
+
+def se3(transform) -> pin.SE3:
+    t, r = transform.translation, transform.rotation
+    return pin.XYZQUATToSE3(np.array([t.x, t.y, t.z, r.x, r.y, r.z, r.w]))
+
+
+def test_tf_composes_to_the_published_link_poses(tmp_path):
+    bag = write_bag(tmp_path / 'in', motion(MODEL, 300), urdf=URDF)
+    assert run(bag, '-o', tmp_path / 'out', '--tf', '30', '--no-copy-inputs') == 0
+    topics = read_bag(tmp_path / 'out')
+    assert topics['/robot_description'][0][1] == read_bag(bag)['/robot_description'][0][1]
+    statics = [TYPESTORE.deserialize_cdr(data, TF) for _, data in topics['/tf_static']]
+    assert len(statics) == 1
+    ticks = topics['/tf']
+    assert len(ticks) == 9, len(ticks)
+    poses = dict(topics['/wbk/link_poses'])
+    names = yaml.safe_load(deserialize_message(topics['/wbk/link_names'][0][1], String).data)
+    for log_ns, data in ticks:
+        message = TYPESTORE.deserialize_cdr(data, TF)
+        edges = {t.child_frame_id: (t.header.frame_id, se3(t.transform))
+                 for t in [*message.transforms, *statics[0].transforms]}
+        stamp = message.transforms[0].header.stamp
+        published = deserialize_message(poses[log_ns], PoseArray)
+        assert (stamp.sec, stamp.nanosec) == (published.header.stamp.sec,
+                                              published.header.stamp.nanosec)
+        for name, pose in zip(names, published.poses):
+            chain, frame = pin.SE3.Identity(), name
+            while frame in edges:
+                parent, transform = edges[frame]
+                chain, frame = transform * chain, parent
+            assert frame == 'odom', (name, frame)
+            p, o = pose.position, pose.orientation
+            expected = pin.XYZQUATToSE3(np.array([p.x, p.y, p.z, o.x, o.y, o.z, o.w]))
+            assert np.allclose(chain.homogeneous, expected.homogeneous, atol=1e-12), name
+
+
+def test_tf_static_is_offered_latched_and_tf_can_be_turned_off(tmp_path):
+    bag = write_bag(tmp_path / 'in', motion(MODEL, 100), urdf=URDF)
+    assert run(bag, '-o', tmp_path / 'out') == 0
+    with Reader(tmp_path / 'out') as reader:
+        connections = {c.topic: c for c in reader.connections}
+        durability = connections['/tf_static'].ext.offered_qos_profiles[0].durability
+        assert durability.name == 'TRANSIENT_LOCAL'
+        for connection, _, data in reader.messages(connections=[connections['/tf']]):
+            message = TYPESTORE.deserialize_cdr(data, connection.msgtype)
+            assert message.transforms[0].header.frame_id == 'odom'
+            assert message.transforms[0].child_frame_id == 'base_link'
+    assert run(bag, '-o', tmp_path / 'off', '--tf', '0') == 0
+    assert '/tf' not in read_bag(tmp_path / 'off')
