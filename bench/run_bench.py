@@ -186,6 +186,34 @@ def controller_row() -> dict:
     return {'floor_us': floor, 'node_us': node, 'node/floor': node / floor}
 
 
+REFUSED_DESCRIPTIONS = {
+    'oversized (11 MiB)': '<robot name="big"><link name="a"/>' + ' ' * (11 << 20) + '</robot>',
+    'entities': '<?xml version="1.0"?><!DOCTYPE r [<!ENTITY a "x"><!ENTITY b "&a;&a;">]>'
+                '<robot name="bomb"><link name="&b;"/></robot>',
+}
+"""Descriptions a node must refuse quickly while it keeps its model (the tests check they are
+refused; how long it takes is measured here)."""
+
+
+def refusal_row() -> dict:
+    """Seconds the pipeline takes to refuse each bad description, the model kept."""
+    import logging
+    from wbk_ros.pipeline.config import config_from_values
+    from wbk_ros.pipeline.logs import ThrottledLog
+    from wbk_ros.pipeline.processor import InputProcessor
+    from support.recording_sink import RecordingSink
+    processor = InputProcessor(config_from_values({}), RecordingSink(), lambda: 0,
+                               ThrottledLog(logging.getLogger('bench')))
+    processor.use_model(RobotModel.from_file(robot_urdf(ROBOTS['talos'][0])))
+    seconds = {}
+    for name, text in REFUSED_DESCRIPTIONS.items():
+        started = time.perf_counter()
+        processor.on_description(text)
+        seconds[name] = time.perf_counter() - started
+        assert processor.model.name == 'talos'
+    return seconds
+
+
 def core_update(model, q, v, names, positions, velocities, contacts):
     """Return the core update from a JointState as rclpy delivers it (base from odometry once)."""
     state = RobotState(model)
@@ -421,6 +449,7 @@ def main() -> int:
             rows.append((f'{robot} {count}c', entry))
     report['talos 2 contacts, effort + leg odometry'] = contacts_row()
     report['talos 2 contacts, 2 task frames, drift, momentum, markers'] = controller_row()
+    report['description refused [s]'] = refusal_row()
     report['end_to_end'] = end_to_end_stage()
     report['offline'] = offline.run(OFFLINE_SECONDS)
     report['scaling_us_per_link'] = scaling(rng)
@@ -444,6 +473,8 @@ def main() -> int:
     print(f'talos 2c, 2 task frames + drift + momentum + markers 30 Hz: floor (FK, Jacobians '
           f'and their drift, momentum) {row["floor_us"]:.1f} us, node {row["node_us"]:.1f} us, '
           f'node/floor {row["node/floor"]:.2f}')
+    print('descriptions refused, model kept: ' + ', '.join(
+        f'{name} {value:.3f} s' for name, value in report['description refused [s]'].items()))
     print_end_to_end(report['end_to_end'])
     offline.print_result(report['offline'])
     print(f'node RSS growth over 100k updates (talos, 2 contacts): '

@@ -310,18 +310,20 @@ def in_stamp_order(records: Iterator[Record], topic: str,
     stamped: list = []
     """(stamp, arrival, record) of the topic's records in the window."""
     arrival = 0
+    push, pop, hold, release = heapq.heappush, heapq.heappop, held.append, held.popleft
     try:
         for record in records:
+            log_ns = record.log_ns
             if record.topic == topic and len(record.data) >= STAMP_END:
                 arrival += 1
-                heapq.heappush(stamped, (read_stamp(record.data), arrival, record))
-                held.append((record.log_ns, None))
+                push(stamped, (read_stamp(record.data), arrival, record))
+                hold((log_ns, None))
             else:
-                held.append((record.log_ns, record))
-            oldest = record.log_ns - window_ns
-            while held and held[0][0] < oldest:
-                _, kept = held.popleft()
-                yield kept if kept is not None else heapq.heappop(stamped)[2]
+                hold((log_ns, record))
+            oldest = log_ns - window_ns
+            while held[0][0] < oldest:
+                kept = release()[1]
+                yield kept if kept is not None else pop(stamped)[2]
     except BagDamage:
         yield from _release(held, stamped)
         raise

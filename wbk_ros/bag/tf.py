@@ -10,6 +10,7 @@ model, offered transient local. Frames are the URDF links, as robot_state_publis
 
 from typing import Callable, Optional
 
+import numpy as np
 import pinocchio as pin
 from rosbags.interfaces import (
     Qos,
@@ -56,6 +57,8 @@ class TransformWriter(ProcessorListener):
         self._joints = [(parent, child) for _, kind, parent, child in model.urdf_joints
                         if kind in MOVING]
         self._template, self._last_ns = None, None
+        self._rows: Optional[tuple] = None
+        """(parent rows, child rows) of the moving joints in the link poses, once known."""
         static = TransformsTemplate(fixed)
         placements = _neutral_placements(model)
         for values, (parent, child) in zip(static.values, fixed):
@@ -74,17 +77,53 @@ class TransformWriter(ProcessorListener):
         frames = ((self._world_frame(), self._base_frame()), *self._joints)
         if self._template is None or frames != self._template_frames:
             self._template, self._template_frames = TransformsTemplate(frames), frames
-        values = self._template.values
-        values[0][:] = pin.SE3ToXYZQUAT(k.frame_placement(frames[0][1]))
-        for out, (parent, child) in zip(values[1:], self._joints):
-            out[:] = pin.SE3ToXYZQUAT(k.frame_placement(parent).actInv(
-                k.frame_placement(child)))
+            self._rows = None
+        self._template.values[0][:] = pin.SE3ToXYZQUAT(k.frame_placement(frames[0][1]))
+        self._write_joints(k)
         self._template.stamp(*result.stamp)
         if self._static is not None:
             self._static.stamp(*result.stamp)
             self._write_static(bytes(self._static.buffer))
             self._static = None
         self._write_tf(bytes(self._template.buffer))
+
+    def _write_joints(self, k) -> None:
+        """Write parent -> child of every moving joint, from the world poses of the links."""
+        if self._rows is None:
+            index = {name: row for row, name in enumerate(k.link_names)}
+            if all(link in index for joint in self._joints for link in joint):
+                self._rows = (np.array([index[p] for p, _ in self._joints], dtype=np.intp),
+                              np.array([index[c] for _, c in self._joints], dtype=np.intp))
+        if self._rows is None:
+            for out, (parent, child) in zip(self._template.values[1:], self._joints):
+                out[:] = pin.SE3ToXYZQUAT(k.frame_placement(parent).actInv(
+                    k.frame_placement(child)))
+            return
+        poses = k.link_poses()
+        relative = relative_poses(poses[self._rows[0]], poses[self._rows[1]])
+        for out, row in zip(self._template.values[1:], relative):
+            out[:] = row
+
+
+def relative_poses(parents: np.ndarray, children: np.ndarray) -> np.ndarray:
+    """
+    Return each child's pose in its parent's frame, [x y z qx qy qz qw] rows, vectorized.
+
+    `parent^-1 * child`: translation `R_p^T (t_c - t_p)`, rotation `conj(q_p) (x) q_c`.
+    """
+    ux, uy, uz, w = -parents[:, 3], -parents[:, 4], -parents[:, 5], parents[:, 6]
+    dx, dy, dz = (children[:, :3] - parents[:, :3]).T
+    tx, ty, tz = 2.0 * (uy * dz - uz * dy), 2.0 * (uz * dx - ux * dz), 2.0 * (ux * dy - uy * dx)
+    bx, by, bz, bw = children[:, 3], children[:, 4], children[:, 5], children[:, 6]
+    out = np.empty_like(children)
+    out[:, 0] = dx + w * tx + uy * tz - uz * ty
+    out[:, 1] = dy + w * ty + uz * tx - ux * tz
+    out[:, 2] = dz + w * tz + ux * ty - uy * tx
+    out[:, 3] = w * bx + bw * ux + uy * bz - uz * by
+    out[:, 4] = w * by + bw * uy + uz * bx - ux * bz
+    out[:, 5] = w * bz + bw * uz + ux * by - uy * bx
+    out[:, 6] = w * bw - ux * bx - uy * by - uz * bz
+    return out
 
 
 def _neutral_placements(model: RobotModel) -> Callable[[str], pin.SE3]:

@@ -336,6 +336,11 @@ class Kinematics:
 
     # The four below run on every update: their checks are written out, a call less each.
 
+    @property
+    def link_names(self) -> tuple:
+        """Return the selected links, in the order of link_poses()."""
+        return self._owner.link_names
+
     def link_poses(self) -> np.ndarray:
         """(N, 7) world poses [x y z qx qy qz qw] of the selected links, in link_names order."""
         return self._check().link_poses()
