@@ -168,7 +168,8 @@ def _indexed_records(file: Path, summary, topics: set) -> Iterator[Record]:
     Yield a file's messages in log-time order through its chunk indexes (file order on ties).
 
     A chunk is decoded when log time reaches its first message, so memory holds the chunks
-    that overlap in time; a chunk that cannot be decoded ends the file there.
+    that overlap in time; a chunk in order that ends before anything else begins (as recorders
+    write them) is yielded as it is. A chunk that cannot be decoded ends the file there.
     """
     channels = {channel_id: (channel.topic, summary.schemas[channel.schema_id].name
                              if channel.schema_id in summary.schemas else '')
@@ -194,12 +195,18 @@ def _indexed_records(file: Path, summary, topics: set) -> Iterator[Record]:
             except Exception as error:  # noqa: B902 - every decoding failure is damage
                 raise BagDamage(f'{file.name} after {count} messages (chunk at byte {offset})',
                                 _mcap_reason(error)) from None
-            for position, record in enumerate(decoded):
-                if isinstance(record, Message):
-                    channel = channels.get(record.channel_id)
-                    if channel is not None and channel[0] in topics:
-                        heapq.heappush(heap, (record.log_time, 1, offset, position, Record(
-                            channel[0], channel[1], record.log_time, record.data)))
+            kept = [(record.log_time, 1, offset, position, Record(
+                channel[0], channel[1], record.log_time, record.data))
+                for position, record in enumerate(decoded) if isinstance(record, Message)
+                for channel in (channels.get(record.channel_id),)
+                if channel is not None and channel[0] in topics]
+            if kept and (not heap or kept[-1][0] < heap[0][0]) and all(
+                    a[0] <= b[0] for a, b in zip(kept, kept[1:])):
+                count += len(kept)
+                yield from (item[4] for item in kept)
+                continue
+            for item in kept:
+                heapq.heappush(heap, item)
 
 
 def _streamed_records(file: Path, topics: set) -> Iterator[Record]:
