@@ -151,7 +151,7 @@ class InputProcessor:
         return state.base_known
 
     def use_model(self, model: RobotModel) -> None:
-        """Take a new model: new state and outputs; DoesNotFit if the parameters do not fit."""
+        """Take a new model: new state and outputs; DOES_NOT_FIT if the parameters do not fit."""
         if self.encoder is not None:
             self.encoder.retire()
         self.model, self.state, self.estimator, self.encoder = model, None, None, None
