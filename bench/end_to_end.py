@@ -8,11 +8,13 @@ same process records now - stamp of every `wbk/link_poses`. Over the measured wi
 latency, achieved rate, messages lost and the CPU share of the process under test.
 """
 
+import json
 import os
 from pathlib import Path
 import signal
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 
@@ -27,6 +29,8 @@ from rclpy.qos import QoSProfile
 from rclpy.task import Future
 from sensor_msgs.msg import JointState
 
+from wbk_ros.node.qos import LATCHED_QOS as LATCHED
+from wbk_ros.pipeline import outputs
 from wbk_ros.wire.cdr import STAMP, STAMP_OFFSET
 
 HERE = Path(__file__).resolve().parent
@@ -42,12 +46,22 @@ def cpu_seconds(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / CLOCK_TICKS
 
 
+OUTPUTS_FILE = Path(tempfile.gettempdir()) / f'wbk_bench_outputs_{os.getpid()}.json'
+"""The node's outputs captured by its first default run, relayed by the 'output relay'."""
+
+
 def target_command(kind: str, executor: str, urdf: Path, contacts: list, poses: int,
                    parameters: dict) -> list:
-    """Command of the process under test: 'node' (with `parameters`), 'relay' or 'raw relay'."""
-    if kind in ('relay', 'raw relay'):
+    """
+    Return the command of the process under test.
+
+    'node' (with `parameters`), 'relay', 'raw relay', or 'output relay' (the node's own captured
+    outputs, raw).
+    """
+    if kind in ('relay', 'raw relay', 'output relay'):
+        extra = {'raw relay': ['--raw'], 'output relay': ['--outputs', str(OUTPUTS_FILE)]}
         return [sys.executable, str(HERE / 'relay.py'), '--executor', executor,
-                '--poses', str(poses), *(['--raw'] if kind == 'raw relay' else [])]
+                '--poses', str(poses), *extra.get(kind, [])]
     return [str(Path(sys.executable).parent / 'wbk_node'), '--executor', executor,
             '--ros-args', '-p', f'urdf_path:={urdf}',
             '-p', f'contact_frames:=[{", ".join(contacts)}]',
@@ -59,7 +73,8 @@ class Driver:
     """Publishes the inputs on a fixed schedule and records the latency of every output."""
 
     def __init__(self, names: list, positions: list, velocities: list, odom: Odometry,
-                 efforts: list = ()):
+                 efforts: list = (), capture: tuple = ()):
+        """`capture`: (topic, message type, kind) of outputs whose last message is kept."""
         self.context = Context()
         rclpy.init(context=self.context)
         self.node = rclpy.create_node('driver', context=self.context)
@@ -71,6 +86,13 @@ class Driver:
         self.received = []
         self.node.create_subscription(PoseArray, 'wbk/link_poses', self._on_poses,
                                       QoSProfile(depth=100), raw=True)
+        self.captured: dict = {}
+        """Topic -> the last bytes received on it, of the outputs to capture."""
+        for topic, msg_type, kind in capture:
+            qos = LATCHED if kind == 'latched' else QoSProfile(depth=10)
+            self.node.create_subscription(
+                msg_type, topic, lambda data, topic=topic: self.captured.__setitem__(
+                    topic, bytes(data)), qos, raw=True)
         self.executor = EventsExecutor(context=self.context)
         self.executor.add_node(self.node)
         self.spinner = threading.Thread(target=self._spin, daemon=True)
@@ -125,13 +147,38 @@ class Driver:
         self.node.destroy_node()
 
 
+def default_outputs(contacts: list) -> tuple:
+    """(topic, type, kind) of wbk_node's default outputs: per update, markers, latched."""
+    opened = [*outputs.FIXED_OUTPUTS, *outputs.COM_OUTPUTS, outputs.MARKERS,
+              *map(outputs.contact_twist, contacts)]
+    return tuple((f'/wbk/{output.topic[2:]}', output.msg_type,
+                  'latched' if output.latched else 'markers' if output is outputs.MARKERS
+                  else 'update') for output in opened if output is not outputs.CONTACT_JACOBIAN)
+
+
+def save_outputs(captured: dict, capture: tuple) -> None:
+    """Write the captured outputs where the output relay reads them."""
+    OUTPUTS_FILE.write_text(json.dumps([
+        [topic, type_name(msg_type), kind, captured[topic].hex()]
+        for topic, msg_type, kind in capture if topic in captured]))
+
+
+def type_name(msg_type: type) -> str:
+    return f'{msg_type.__module__.split(".")[0]}/msg/{msg_type.__name__}'
+
+
 def run(kind: str, executor: str, driver_inputs: tuple, urdf: Path, contacts: list,
-        poses: int, seconds: float, parameters: dict = None) -> dict:
-    """Start the target process, drive it, and return the figures of the measured window."""
+        poses: int, seconds: float, parameters: dict = None, capture: bool = False) -> dict:
+    """
+    Start the target process, drive it, and return the figures of the measured window.
+
+    With `capture` the node's default outputs are captured for the output relay.
+    """
     target = subprocess.Popen(target_command(kind, executor, urdf, contacts, poses,
                                              parameters or {}),
                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    driver = Driver(*driver_inputs)
+    captured = default_outputs(contacts) if capture else ()
+    driver = Driver(*driver_inputs, capture=captured)
     try:
         if not driver.wait_for_target():
             raise RuntimeError(f'{kind} did not come up: {target.stderr.read()[-500:]}')
@@ -140,6 +187,8 @@ def run(kind: str, executor: str, driver_inputs: tuple, urdf: Path, contacts: li
         first, last, sent = driver.drive(seconds)
         time.sleep(0.2)
         cpu = (cpu_seconds(target.pid) - cpu_before) / (time.monotonic() - wall_before)
+        if capture:
+            save_outputs(driver.captured, captured)
     finally:
         target.send_signal(signal.SIGINT)
         target.wait(timeout=10)

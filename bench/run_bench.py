@@ -377,7 +377,7 @@ def end_to_end_stage(seconds: float = END_TO_END_SECONDS) -> dict:
     standing = standing_inputs(model, contacts[:2])
     efforts = efforts_of(model, *standing[:3], contacts[:2])
     runs = [(kind, DEFAULT_EXECUTOR, '') for kind in ('relay', 'node')] * DEFAULT_ROUNDS
-    runs.append(('raw relay', DEFAULT_EXECUTOR, ''))
+    runs += [(kind, DEFAULT_EXECUTOR, '') for kind in ('raw relay', 'output relay')]
     runs += [(kind, 'single', '') for kind in ('relay', 'node') if DEFAULT_EXECUTOR != 'single']
     runs += [(kind, DEFAULT_EXECUTOR, ' effort') for kind in ('relay', 'node')]
     rounds: dict = {}
@@ -385,9 +385,12 @@ def end_to_end_stage(seconds: float = END_TO_END_SECONDS) -> dict:
         q, v, names, positions, velocities = standing if setting else default
         driver_inputs = (list(names), positions.tolist(), velocities.tolist(),
                          odometry(q[:7], v[:6], 'base_link'), efforts if setting else [])
-        rounds.setdefault(f'{kind} {executor}{setting}', []).append(end_to_end.run(
+        name = f'{kind} {executor}{setting}'
+        kept = rounds.setdefault(name, [])
+        kept.append(end_to_end.run(
             kind, executor, driver_inputs, robot_urdf(path), contacts[:2],
-            len(model.link_names), seconds, CONTACT_DETECTION if setting else {}))
+            len(model.link_names), seconds, CONTACT_DETECTION if setting else {},
+            capture=name == f'node {DEFAULT_EXECUTOR}' and not kept))
     return {name: over_rounds(runs) for name, runs in rounds.items()}
 
 
@@ -421,6 +424,11 @@ def print_end_to_end(result: dict) -> None:
             node = result['node ' + name.split()[-1]]
             print(f'node {name.split()[-1]} against the raw relay (bare transport): '
                   f'p50 {node["p50_us"] / raw["p50_us"]:.2f}x, '
+                  f'CPU {node["cpu_percent"] / raw["cpu_percent"]:.2f}x')
+        if name.startswith('output relay '):
+            node = result['node ' + name.split()[-1]]
+            print(f'node {name.split()[-1]} against the bare transport of its own outputs '
+                  f'(output relay): p50 {node["p50_us"] / raw["p50_us"]:.2f}x, '
                   f'CPU {node["cpu_percent"] / raw["cpu_percent"]:.2f}x')
 
 
