@@ -11,6 +11,7 @@ and the output written up to there is a valid bag.
 
 import argparse
 import logging
+import os
 from pathlib import Path
 import sys
 from typing import Optional
@@ -66,6 +67,9 @@ def parse_args(argv: list) -> argparse.Namespace:
     parser.add_argument('--report', type=Path, metavar='FILE.png',
                         help='plot per contact |J_c v|, CoM height and velocity')
     parser.add_argument('--csv', type=Path, help='write the per-update numbers the plot shows')
+    parser.add_argument('--jobs', type=int, default=min(2, os.cpu_count() or 1),
+                        help='cores to work on: 2 writes the output bag in a process of its own '
+                             '(default: 2 where the machine has them); 1 keeps one core')
     parser.add_argument('--quiet', action='store_true',
                         help='no progress bar, warnings or summary: only a refusal or damage')
     return parser.parse_args(argv)

@@ -10,7 +10,7 @@ from typing import Optional
 
 from builtin_interfaces.msg import Time
 from rclpy.serialization import deserialize_message, serialize_message
-from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.rosbag2 import StoragePlugin
 from std_msgs.msg import String
 
 from wbk_ros.bag import parameters, report
@@ -18,6 +18,7 @@ from wbk_ros.bag.paths import OutputPaths, PathRefused
 from wbk_ros.bag.reader import BagDamage, BagError, in_stamp_order, open_bag, Record
 from wbk_ros.bag.sink import BagSink, resolve
 from wbk_ros.bag.tf import LATCHED, TF_TYPE, TransformWriter
+from wbk_ros.bag.writers import bag_writer
 from wbk_ros.core import ConfigError, ContactDetection, ModelError, RobotModel
 from wbk_ros.core.description import read_description_file
 from wbk_ros.pipeline import outputs
@@ -123,9 +124,7 @@ class BagRun:
         self.wrenches, self._missing_wrenches = _wrench_topics(options, config, bag.topics())
         """Wrench topic -> its contact frame, under wrench detection."""
         self.paths = paths
-        self.writer = Writer(paths.staging(), version=Writer.VERSION_LATEST,
-                             storage_plugin=STORAGES[options.storage])
-        self.writer.open()
+        self.writer = bag_writer(paths.staging(), STORAGES[options.storage], options.jobs)
         self.sink = BagSink(self.writer, options.namespace)
         self.processor = InputProcessor(config, self.sink, lambda: self.sink.log_ns,
                                         ThrottledLog(logging.getLogger('wbk_bag')))

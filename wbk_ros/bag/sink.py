@@ -2,8 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """The bag tool's Sink: each output a connection of a rosbags writer, written at log time."""
 
-from rosbags.rosbag2 import Writer
-from rosbags.typesys import get_typestore, Stores, TypesysError
+from rosbags.typesys import get_typestore, Stores
 
 from wbk_ros.pipeline.outputs import Output, Sender
 
@@ -39,7 +38,8 @@ class BagSink:
     message (measured: 2.0x the copy floor's time written one by one, see the README).
     """
 
-    def __init__(self, writer: Writer, namespace: str = '', node_name: str = 'wbk'):
+    def __init__(self, writer, namespace: str = '', node_name: str = 'wbk'):
+        """Write through `writer` (bag.writers: LocalWriter or ProcessWriter)."""
         self._writer = writer
         self._namespace, self._node_name = namespace, node_name
         self._connections: dict = {}
@@ -54,10 +54,9 @@ class BagSink:
 
     def flush(self) -> None:
         """Write every held message."""
-        write = self._writer.write
-        for connection, log_ns, data in self._held:
-            write(connection, log_ns, data)
-        self._held.clear()
+        if self._held:
+            self._writer.write_all(self._held)
+            self._held.clear()
 
     def connection(self, topic: str, msgtype: str, definition: str = '', qos: tuple = ()):
         """
@@ -68,14 +67,8 @@ class BagSink:
         """
         connection = self._connections.get(topic)
         if connection is None:
-            try:
-                connection = self._writer.add_connection(topic, msgtype, typestore=TYPESTORE,
-                                                         offered_qos_profiles=qos)
-            except TypesysError:
-                connection = self._writer.add_connection(topic, msgtype, msgdef=definition,
-                                                         rihs01=UNKNOWN_HASH,
-                                                         offered_qos_profiles=qos)
-            self._connections[topic] = connection
+            connection = self._connections[topic] = self._writer.add_connection(
+                topic, msgtype, definition, qos)
         return connection
 
     def add(self, output: Output) -> Sender:

@@ -1,0 +1,43 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""wbk_bag on two cores (the bag written in a process of its own) writes the one-core bytes."""
+import sqlite3
+
+import pytest
+from support.bag_files import read_bag
+from test_bag import run, talos_bag
+
+
+def files(output) -> dict:
+    """Every file of an output bag by name, its metadata included."""
+    return {path.name: path.read_bytes() for path in sorted(output.iterdir())}
+
+
+@pytest.mark.parametrize('storage', ['mcap', 'sqlite3'])
+def test_two_jobs_write_the_bytes_of_one(tmp_path, storage):
+    bag = talos_bag(tmp_path, storage, count=600)
+    for jobs in ('1', '2'):
+        (tmp_path / jobs).mkdir()
+        assert run(bag, '-o', tmp_path / jobs / 'out', '--jobs', jobs, '--storage',
+                   storage) == 0
+    one, two = files(tmp_path / '1' / 'out'), files(tmp_path / '2' / 'out')
+    assert list(one) == list(two)
+    for name, data in one.items():
+        assert data == two[name], name
+    assert read_bag(tmp_path / '1' / 'out') == read_bag(tmp_path / '2' / 'out')
+
+
+def test_a_damaged_bag_stops_at_the_same_message_on_two_jobs(tmp_path, capsys):
+    bag = talos_bag(tmp_path, 'sqlite3', count=100)
+    with sqlite3.connect(next(bag.glob('*.db3'))) as connection:
+        rows = connection.execute(
+            'SELECT m.id FROM messages m JOIN topics t ON m.topic_id = t.id '
+            "WHERE t.name = '/joint_states' ORDER BY m.timestamp").fetchall()
+        connection.execute("UPDATE messages SET data = X'000100' WHERE id = ?", rows[60])
+    lines = []
+    for jobs in ('1', '2'):
+        assert run(bag, '-o', tmp_path / f'out_{jobs}', '--jobs', jobs) == 2
+        lines.append(capsys.readouterr().err.strip())
+    assert lines[0] == lines[1] and 'not whole CDR' in lines[0]
+    assert read_bag(tmp_path / 'out_1') == read_bag(tmp_path / 'out_2')
+    assert len(read_bag(tmp_path / 'out_2')['/wbk/link_poses']) == 60
