@@ -49,9 +49,9 @@ def peak_rss_mb(command: list) -> float:
     return float(subprocess.run(probe, check=True, capture_output=True, text=True).stdout)
 
 
-def wbk_bag_command(bag: Path, out: Path) -> list:
+def wbk_bag_command(bag: Path, out: Path, jobs: int = 2) -> list:
     return [str(Path(sys.executable).parent / 'wbk_bag'), str(bag), '-o', str(out),
-            '-p', f'contact_frames:={CONTACTS}', '--overwrite', '--quiet']
+            '-p', f'contact_frames:={CONTACTS}', '--overwrite', '--quiet', '--jobs', str(jobs)]
 
 
 def floor_command(bag: Path, out: Path, reference: Path) -> list:
@@ -66,15 +66,17 @@ def run(seconds: float, rounds: int = 2) -> dict:
         long_bag = write_talos_bag(work / 'talos_long', seconds / 10)
         out, floor_out = work / 'out', work / 'floor'
         subprocess.run(wbk_bag_command(bag, out), check=True)
-        tool, floor = [], []
+        tool, one_core, floor = [], [], []
         for _ in range(rounds):
             floor.append(timed(floor_command(bag, floor_out, out)))
             shutil.rmtree(floor_out, ignore_errors=True)
             tool.append(timed(wbk_bag_command(bag, out)))
+            one_core.append(timed(wbk_bag_command(bag, out, jobs=1)))
         peak_long = peak_rss_mb(wbk_bag_command(bag, out))
         peak_short = peak_rss_mb(wbk_bag_command(long_bag, work / 'short_out'))
         return {'bag_seconds': seconds, 'wbk_bag_s': min(tool), 'floor_s': min(floor),
                 'ratio': min(tool) / min(floor), 'real_time_factor': seconds / min(tool),
+                'one_core_s': min(one_core), 'one_core_ratio': min(one_core) / min(floor),
                 'floor_real_time_factor': seconds / min(floor), 'rounds_wbk_bag_s': tool,
                 'rounds_floor_s': floor, 'peak_rss_mb': peak_long,
                 'peak_rss_tenth_mb': peak_short, 'peak_growth_mb': peak_long - peak_short,
@@ -89,6 +91,9 @@ def print_result(result: dict) -> None:
     print(f'  copy floor {result["floor_s"]:6.2f} s ({result["floor_real_time_factor"]:.1f}x real '
           f'time)   wbk_bag {result["wbk_bag_s"]:6.2f} s ({result["real_time_factor"]:.1f}x real '
           f'time)   wbk_bag/floor {result["ratio"]:.2f}')
+    print(f'  wbk_bag --jobs 1 {result["one_core_s"]:6.2f} s '
+          f'({result["bag_seconds"] / result["one_core_s"]:.1f}x real time)   '
+          f'wbk_bag --jobs 1/floor {result["one_core_ratio"]:.2f}')
     print(f'  peak RSS {result["peak_rss_mb"]:.0f} MB, {result["peak_rss_tenth_mb"]:.0f} MB for a '
           f'bag a tenth as long: growth {result["peak_growth_mb"]:.0f} MB for 10x the length')
 
