@@ -145,15 +145,15 @@ def test_copy_all_puts_every_input_topic_into_the_output(tmp_path):
 def test_a_bag_without_a_summary_gets_a_progress_bar_by_bytes(tmp_path, monkeypatch):
     import sys
     from support.mcap_files import write_mcap
-    from wbk_ros.bag import run as bag_run
+    from wbk_ros.bag import progress, run as bag_run
     from wbk_ros.bag.main import parse_args
     bag = write_mcap(tmp_path / 'cut.mcap', motion(TALOS_MODEL, 100),
                      robot_urdf(TALOS).read_text(), summary=False)
     monkeypatch.setattr(sys.stderr, 'isatty', lambda: True, raising=False)
-    monkeypatch.setattr(bag_run, 'PROGRESS_MIN_BYTES', bag.stat().st_size)
+    monkeypatch.setattr(progress, 'PROGRESS_MIN_BYTES', bag.stat().st_size)
     run = bag_run.BagRun.prepare(parse_args([str(bag), '-o', str(tmp_path / 'out')]))
-    progress = run._progress()
-    assert isinstance(progress, bag_run.ByteProgress)
-    assert progress.bar.total == bag.stat().st_size and progress.bar.unit == 'B'
-    progress.close()
+    bar = run._progress()
+    assert isinstance(bar, progress.ByteProgress)
+    assert bar.bar.total == bag.stat().st_size and bar.bar.unit == 'B'
+    bar.close()
     run.abandon()

@@ -10,7 +10,8 @@ from support.messages import joint_state, odometry
 from support.recording_sink import RecordingSink
 from support.robots import DEMO_URDF, robot_urdf, TALOS
 from wbk_ros.bag.main import parse_args
-from wbk_ros.bag.run import BagRun, RunEvents
+from wbk_ros.bag.run import BagRun
+from wbk_ros.bag.run_events import RunEvents
 from wbk_ros.core import RobotModel
 from wbk_ros.pipeline.config import config_from_values
 from wbk_ros.pipeline.events import ProcessorListener

@@ -16,7 +16,7 @@ from pathlib import Path
 import sys
 from typing import Optional
 
-from wbk_ros.bag.reader import BagDamage
+from wbk_ros.bag.records import BagDamage
 from wbk_ros.bag.run import BagRun, Refused
 
 EXIT_REFUSED, EXIT_DAMAGED = 1, 2

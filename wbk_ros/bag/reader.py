@@ -3,62 +3,29 @@
 """
 Recorded messages in log-time order from a rosbag2 bag (MCAP or sqlite3) or one .mcap file.
 
-MCAP is read with the `mcap` library's stream reader, record by record: a recording cut short
-by a crash has no summary (which `rosbags` needs to open it), and its records are still read up
-to the cut. sqlite3 bags are read with `rosbags`. Either way, what cannot be read ends the
-stream with BagDamage saying where, after every message before it.
+An MCAP file with its summary is read through its chunk indexes in log-time order; one
+without (a recording cut short by a crash) is streamed record by record up to the cut. sqlite3
+files are read by bag.sqlite_bag. Either way, what cannot be read ends the stream with
+BagDamage saying where, after every message before it.
 """
 
-from collections import deque
-from contextlib import closing
-from dataclasses import dataclass
 import heapq
 import logging
 from pathlib import Path
 import re
-import sqlite3
 import struct
-from typing import Iterator, NamedTuple
+from typing import Iterator
 
 from mcap.data_stream import ReadDataStream
 from mcap.reader import make_reader
 from mcap.records import Channel, Chunk, Message, Schema
 from mcap.stream_reader import breakup_chunk, StreamReader
-from wbk_ros.wire.cdr import read_stamp, STAMP_END
+from wbk_ros.bag.records import BagDamage, BagError, raise_missing, Record
+from wbk_ros.bag.sqlite_bag import SqliteBag
 import yaml
 
 REORDER_WINDOW = 256
 """Messages held to put a file's slightly out-of-order log times in order."""
-
-
-class Record(NamedTuple):
-    """One recorded message: topic, type, log time [ns] and its CDR bytes."""
-
-    topic: str
-    msgtype: str
-    log_ns: int
-    data: bytes
-
-
-class BagError(Exception):
-    """The input cannot be read at all (not a bag, unknown storage)."""
-
-
-@dataclass
-class BagDamage(Exception):
-    """The bag cannot be read past a point; every message before it was delivered."""
-
-    where: str
-    reason: str
-    line: str = ''
-    """The one line a user reads; by default where it stopped and why."""
-
-    def __str__(self) -> str:
-        return f'{self.where}: {self.reason}'
-
-    def said(self) -> str:
-        """Return the line to print after `wbk_bag: `."""
-        return self.line or f'stopped at {self}; output written up to there'
 
 
 def open_bag(path: Path) -> 'McapBag | SqliteBag':
@@ -160,7 +127,7 @@ class McapBag:
                 yield from _indexed_records(file, summary, topics)
             else:
                 yield from _in_order(_streamed_records(file, topics), file)
-        _say_missing(self.missing)
+        raise_missing(self.missing)
 
 
 def _indexed_records(file: Path, summary, topics: set) -> Iterator[Record]:
@@ -299,112 +266,6 @@ def _in_order(records: Iterator[Record], file: Path) -> Iterator[Record]:
         yield heapq.heappop(heap)[2]
 
 
-STAMP_WINDOW_NS = 50_000_000
-"""Log time over which one topic's messages are put in stamp order: recorders jitter by ms."""
-
-
-def in_stamp_order(records: Iterator[Record], topic: str,
-                   window_ns: int = STAMP_WINDOW_NS) -> Iterator[Record]:
-    """
-    Yield records with those of `topic` in header-stamp order within `window_ns` of log time.
-
-    A recorder logs a message when it comes, a few ms off its stamp: the topic's messages are
-    permuted among their own places by stamp, every other record keeps its place, so recorder
-    jitter makes no stamp go backwards. Bytes that hold no stamp keep their place too.
-    """
-    held: deque = deque()
-    """(log time, record or None): the records of the window, None for a place of `topic`."""
-    stamped: list = []
-    """(stamp, arrival, record) of the topic's records in the window."""
-    arrival = 0
-    push, pop, hold, release = heapq.heappush, heapq.heappop, held.append, held.popleft
-    try:
-        for record in records:
-            log_ns = record.log_ns
-            if record.topic == topic and len(record.data) >= STAMP_END:
-                arrival += 1
-                push(stamped, (read_stamp(record.data), arrival, record))
-                hold((log_ns, None))
-            else:
-                hold((log_ns, record))
-            oldest = log_ns - window_ns
-            while held[0][0] < oldest:
-                kept = release()[1]
-                yield kept if kept is not None else pop(stamped)[2]
-    except BagDamage:
-        yield from _release(held, stamped)
-        raise
-    yield from _release(held, stamped)
-
-
-def _release(held: deque, stamped: list) -> Iterator[Record]:
-    while held:
-        _, kept = held.popleft()
-        yield kept if kept is not None else heapq.heappop(stamped)[2]
-
-
-class SqliteBag:
-    """Messages of sqlite3 rosbag2 files, read with sqlite3 itself, file by file by timestamp."""
-
-    storage = 'sqlite3'
-    QUERY = ('SELECT t.name, t.type, m.timestamp, m.data FROM messages m JOIN topics t '
-             'ON m.topic_id = t.id WHERE t.name IN ({}) ORDER BY m.timestamp, m.id')
-
-    def __init__(self, files: list, missing: tuple = ()):
-        self.files = files
-        self.missing = missing
-        """Files metadata.yaml lists that are not there: (name, first and last log time)."""
-
-    def _query(self, file: Path, query: str, parameters=()) -> list:
-        try:
-            with closing(sqlite3.connect(f'file:{file}?mode=ro', uri=True)) as connection:
-                return connection.execute(query, parameters).fetchall()
-        except sqlite3.Error as error:
-            raise BagDamage(file.name, f'nothing could be read: {error}') from None
-
-    def topics(self) -> dict:
-        """Topic -> message type of every file's topics table."""
-        topics = {}
-        for file in self.files:
-            topics.update(self._query(file, 'SELECT name, type FROM topics'))
-        return topics
-
-    def definition(self, topic: str) -> str:
-        """Return '' : a sqlite3 bag keeps no message definitions."""
-        return ''
-
-    def message_count(self, topics: set) -> tuple:
-        """(messages of `topics`, seconds of log time) of every file."""
-        count, start, end = 0, None, None
-        marks = ', '.join('?' * len(topics))
-        for file in self.files:
-            n, first, last = self._query(
-                file, 'SELECT COUNT(*), MIN(m.timestamp), MAX(m.timestamp) FROM messages m '
-                      f'JOIN topics t ON m.topic_id = t.id WHERE t.name IN ({marks})',
-                tuple(topics))[0]
-            count += n
-            if first is not None:
-                start = first if start is None else min(start, first)
-                end = last if end is None else max(end, last)
-        return count, ((end - start) * 1e-9 if start is not None else 0.0)
-
-    def records(self, topics: set) -> Iterator[Record]:
-        """Messages of `topics` in timestamp order; BagDamage where a row cannot be read."""
-        query = self.QUERY.format(', '.join('?' * len(topics)))
-        for file in self.files:
-            count = 0
-            try:
-                with closing(sqlite3.connect(f'file:{file}?mode=ro', uri=True)) as connection:
-                    for topic, msgtype, log_ns, data in connection.execute(query,
-                                                                           tuple(topics)):
-                        count += 1
-                        yield Record(topic, msgtype, log_ns, bytes(data))
-            except sqlite3.Error as error:
-                raise BagDamage(f'{file.name} after {count} messages',
-                                f'{type(error).__name__}: {error}') from None
-        _say_missing(self.missing)
-
-
 def listed_files(path: Path) -> list:
     """Return (name, first log time, last log time) of each file metadata.yaml lists."""
     metadata = path / 'metadata.yaml'
@@ -419,16 +280,3 @@ def listed_files(path: Path) -> list:
         return listed or [(name, None, None) for name in information['relative_file_paths']]
     except (yaml.YAMLError, KeyError, TypeError, ValueError, OSError):
         return []
-
-
-def _say_missing(missing: tuple) -> None:
-    """Raise the damage of files the metadata lists and the bag lacks, once the rest is read."""
-    if not missing:
-        return
-    names = ', '.join(name for name, _, _ in missing)
-    times = '; '.join(f'{name}: log time {start * 1e-9:.3f} to {end * 1e-9:.3f} s'
-                      if start is not None else f'{name}: log times unknown'
-                      for name, start, end in missing)
-    raise BagDamage(names, f'missing (listed in metadata.yaml; {times})',
-                    f'the bag lacks {names}: missing, though its metadata.yaml lists it '
-                    f'({times}); the files that exist were processed')

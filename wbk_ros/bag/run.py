@@ -3,7 +3,6 @@
 """One wbk_bag run: the bag opened, the pipeline set up as the node sets it up, then driven."""
 
 import argparse
-from collections import Counter
 import logging
 import sys
 from typing import Optional
@@ -14,8 +13,12 @@ from rosbags.rosbag2 import StoragePlugin
 from std_msgs.msg import String
 
 from wbk_ros.bag import parameters, report
+from wbk_ros.bag.order import in_stamp_order
 from wbk_ros.bag.paths import OutputPaths, PathRefused
-from wbk_ros.bag.reader import BagDamage, BagError, in_stamp_order, open_bag, Record
+from wbk_ros.bag.progress import progress_bar
+from wbk_ros.bag.reader import open_bag
+from wbk_ros.bag.records import BagDamage, BagError, Record
+from wbk_ros.bag.run_events import RunEvents
 from wbk_ros.bag.sink import BagSink, resolve
 from wbk_ros.bag.tf import LATCHED, TF_TYPE, TransformWriter
 from wbk_ros.bag.writers import bag_writer
@@ -24,10 +27,8 @@ from wbk_ros.core.description import read_description_file
 from wbk_ros.pipeline import outputs
 from wbk_ros.pipeline.config import Config, config_from_values
 from wbk_ros.pipeline.diagnostics import diagnostics_message, take_snapshot
-from wbk_ros.pipeline.events import ProcessorListener
 from wbk_ros.pipeline.logs import ThrottledLog
 from wbk_ros.pipeline.processor import check_fits, DOES_NOT_FIT, InputProcessor
-from wbk_ros.pipeline.result import UpdateResult
 from wbk_ros.pipeline.topic_names import wrench_topic
 
 STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
@@ -36,78 +37,10 @@ INPUT_TYPES = {'joint_states': 'sensor_msgs/msg/JointState', 'odom': 'nav_msgs/m
 WRENCH_TYPE = 'geometry_msgs/msg/WrenchStamped'
 DIAGNOSTICS_PERIOD_NS = 1_000_000_000
 """The node's diagnostics period, in log time."""
-PROGRESS_MIN_SECONDS = 5.0
-"""Bags shorter than this [s of log time] get no progress bar."""
-PROGRESS_MIN_BYTES = 8 << 20
-"""Bags without a summary smaller than this get no progress bar."""
-
-
-class MessageProgress:
-    """A progress bar counting messages."""
-
-    def __init__(self, bar):
-        self.bar = bar
-
-    def update(self, record: Record) -> None:
-        """Count one message."""
-        self.bar.update(1)
-
-    def close(self) -> None:
-        """End the bar."""
-        self.bar.close()
-
-
-class ByteProgress(MessageProgress):
-    """A progress bar counting the bytes of the messages handed over."""
-
-    def update(self, record: Record) -> None:
-        """Count the message's bytes."""
-        self.bar.update(len(record.data))
-
-    def close(self) -> None:
-        """Fill the bar (the files' framing and skipped topics count too), then end it."""
-        self.bar.update(max(self.bar.total - self.bar.n, 0))
-        self.bar.close()
 
 
 class Refused(Exception):
     """The run cannot start; the text says why in one line."""
-
-
-class RunEvents(ProcessorListener):
-    """What a run learns from the processor's events: damage, updates, the report's rows."""
-
-    def __init__(self, record: Optional[report.RunRecord], rows: int):
-        self.record = record
-        self.rows = rows
-        self.updates = 0
-        self.joint_states = 0
-        """Joint states read from the bag (the run counts them as it hands them over)."""
-        self.refused: Counter = Counter()
-        """Inputs refused, by reason."""
-        self.damaged = False
-        """A message was refused as malformed: in a bag that is damage (rmw wrote whole CDR)."""
-
-    def on_update(self, result: UpdateResult) -> None:
-        """Count the update; keep its numbers for the report when it had velocities."""
-        self.updates += 1
-        k = result.kinematics
-        if self.record is not None and k.has_velocity:
-            com, com_velocity = k.com(), k.com_velocity()
-            self.record.add(result.received_ns, k.contact_residual().reshape(-1, self.rows),
-                            com, com_velocity, result.contact_states)
-
-    def on_rejection(self, reason: str, text: str) -> None:
-        """Count the refusal; a malformed message is damage."""
-        self.refused[reason] += 1
-        if reason == 'malformed':
-            self.damaged = True
-
-    def summary(self) -> str:
-        """Return the run's last line: updates written of joint states read, refusals."""
-        refused = ', '.join(f'{reason} {count}' for reason, count in self.refused.most_common())
-        return (f'{self.updates} updates written of {self.joint_states} joint states read'
-                + (f'; refused: {refused}' if refused else ''))
 
 
 class BagRun:
@@ -321,25 +254,10 @@ class BagRun:
             self._next_tick += period
 
     def _progress(self):
-        """
-        Return a progress bar on a terminal: by messages from the summary, else by bytes.
-
-        A bag without a summary (cut short) counts the bytes of the messages handed over
-        against the size of its files. Short bags get none.
-        """
-        if self.options.quiet or not sys.stderr.isatty():
+        """Return the progress bar of this run (none with --quiet)."""
+        if self.options.quiet:
             return None
-        from tqdm import tqdm
-        total, seconds = self.bag.message_count({*self.topics.values(), *self.wrenches})
-        if total is None:
-            size = sum(file.stat().st_size for file in self.bag.files)
-            if size < PROGRESS_MIN_BYTES:
-                return None
-            return ByteProgress(tqdm(total=size, unit='B', unit_scale=True, desc='wbk_bag',
-                                     file=sys.stderr))
-        if seconds < PROGRESS_MIN_SECONDS:
-            return None
-        return MessageProgress(tqdm(total=total, unit='msg', desc='wbk_bag', file=sys.stderr))
+        return progress_bar(self.bag, {*self.topics.values(), *self.wrenches})
 
     def abandon(self) -> None:
         """Drop the staged output: the run ends without one."""
