@@ -135,11 +135,6 @@ class RobotState:
         """Every movable joint's latest input carried a velocity (the base aside)."""
         return self._velocities_complete
 
-    @property
-    def efforts_complete(self) -> bool:
-        """Every movable joint's latest input carried an effort."""
-        return self._efforts_complete
-
     def slots_of(self, names) -> np.ndarray:
         """Return the slot indices of movable joints by name (for the effort queries)."""
         return np.array([self._slot_index[name] for name in names], dtype=np.intp)
