@@ -24,7 +24,7 @@ setup(
     ],
     ext_modules=[Extension(PACKAGE + f'.core.{name}', [f'wbk_ros/core/{name}.c'],
                            extra_compile_args=['-O2'])
-                 for name in ('_placements', '_stance')],
+                 for name in ('_merge', '_placements', '_stance')],
     install_requires=['setuptools'],
     zip_safe=False,
     maintainer='wbk_ros developers',

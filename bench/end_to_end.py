@@ -46,8 +46,9 @@ def cpu_seconds(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / CLOCK_TICKS
 
 
-OUTPUTS_FILE = Path(tempfile.gettempdir()) / f'wbk_bench_outputs_{os.getpid()}.json'
-"""The node's outputs captured by its first default run, relayed by the 'output relay'."""
+def outputs_file(urdf: Path) -> Path:
+    """Where the node's outputs captured by its first default run on a robot are kept."""
+    return Path(tempfile.gettempdir()) / f'wbk_bench_outputs_{os.getpid()}_{urdf.stem}.json'
 
 
 def target_command(kind: str, executor: str, urdf: Path, contacts: list, poses: int,
@@ -59,7 +60,7 @@ def target_command(kind: str, executor: str, urdf: Path, contacts: list, poses: 
     outputs, raw).
     """
     if kind in ('relay', 'raw relay', 'output relay'):
-        extra = {'raw relay': ['--raw'], 'output relay': ['--outputs', str(OUTPUTS_FILE)]}
+        extra = {'raw relay': ['--raw'], 'output relay': ['--outputs', str(outputs_file(urdf))]}
         return [sys.executable, str(HERE / 'relay.py'), '--executor', executor,
                 '--poses', str(poses), *extra.get(kind, [])]
     return [str(Path(sys.executable).parent / 'wbk_node'), '--executor', executor,
@@ -156,9 +157,9 @@ def default_outputs(contacts: list) -> tuple:
                   else 'update') for output in opened if output is not outputs.CONTACT_JACOBIAN)
 
 
-def save_outputs(captured: dict, capture: tuple) -> None:
-    """Write the captured outputs where the output relay reads them."""
-    OUTPUTS_FILE.write_text(json.dumps([
+def save_outputs(captured: dict, capture: tuple, urdf: Path) -> None:
+    """Write the captured outputs where the output relay of the robot reads them."""
+    outputs_file(urdf).write_text(json.dumps([
         [topic, type_name(msg_type), kind, captured[topic].hex()]
         for topic, msg_type, kind in capture if topic in captured]))
 
@@ -188,7 +189,7 @@ def run(kind: str, executor: str, driver_inputs: tuple, urdf: Path, contacts: li
         time.sleep(0.2)
         cpu = (cpu_seconds(target.pid) - cpu_before) / (time.monotonic() - wall_before)
         if capture:
-            save_outputs(driver.captured, captured)
+            save_outputs(driver.captured, captured, urdf)
     finally:
         target.send_signal(signal.SIGINT)
         target.wait(timeout=10)

@@ -3,7 +3,8 @@
 """
 Transport floor for the end-to-end stage: receives JointState and publishes a pre-built PoseArray.
 
-It subscribes and publishes like wbk_node (same node name, topics and QoS) and computes nothing:
+It subscribes and publishes like wbk_node (same node name, topics and QoS; the odometry taken
+and dropped) and computes nothing:
 the PoseArray of `--poses` poses is built once and only its stamp is copied from the input. With
 `--raw` it neither deserializes nor serializes: the JointState's stamp bytes are copied into the
 PoseArray's CDR bytes, which are published as they are (the bare transport). With `--outputs
@@ -20,6 +21,7 @@ import sys
 import time
 
 from geometry_msgs.msg import PoseArray
+from nav_msgs.msg import Odometry
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
@@ -39,6 +41,11 @@ def prebuilt_poses(poses: int) -> PoseArray:
     return msg
 
 
+def take_odometry(node: Node) -> None:
+    """Subscribe the odometry as wbk_node does (raw bytes), dropping each message."""
+    node.create_subscription(Odometry, 'odom', lambda data: None, INPUT_QOS, raw=True)
+
+
 class Relay(Node):
     """Answers every joint state with the same PoseArray, stamped like the input."""
 
@@ -47,6 +54,7 @@ class Relay(Node):
         self.msg = prebuilt_poses(poses)
         self.pub = self.create_publisher(PoseArray, '~/link_poses', OUTPUT_QOS)
         self.create_subscription(JointState, 'joint_states', self._on_joint_state, INPUT_QOS)
+        take_odometry(self)
 
     def _on_joint_state(self, msg: JointState) -> None:
         self.msg.header.stamp = msg.header.stamp
@@ -62,6 +70,7 @@ class RawRelay(Node):
         self.send = self.create_publisher(PoseArray, '~/link_poses', OUTPUT_QOS).handle.publish_raw
         self.create_subscription(JointState, 'joint_states', self._on_joint_state, INPUT_QOS,
                                  raw=True)
+        take_odometry(self)
 
     def _on_joint_state(self, data: bytes) -> None:
         self.buffer[STAMP_BYTES] = data[STAMP_BYTES]
@@ -90,6 +99,7 @@ class OutputRelay(Node):
         self.last_markers_ns = 0
         self.create_subscription(JointState, 'joint_states', self._on_joint_state, INPUT_QOS,
                                  raw=True)
+        take_odometry(self)
 
     def _on_joint_state(self, data: bytes) -> None:
         stamp = data[STAMP_BYTES]

@@ -377,7 +377,8 @@ def end_to_end_stage(seconds: float = END_TO_END_SECONDS) -> dict:
     standing = standing_inputs(model, contacts[:2])
     efforts = efforts_of(model, *standing[:3], contacts[:2])
     runs = [(kind, DEFAULT_EXECUTOR, '') for kind in ('relay', 'node')] * DEFAULT_ROUNDS
-    runs += [(kind, DEFAULT_EXECUTOR, '') for kind in ('raw relay', 'output relay')]
+    runs += [(kind, DEFAULT_EXECUTOR, '') for kind in ('raw relay', 'output relay', 'node',
+                                                       'output relay')]
     runs += [(kind, 'single', '') for kind in ('relay', 'node') if DEFAULT_EXECUTOR != 'single']
     runs += [(kind, DEFAULT_EXECUTOR, ' effort') for kind in ('relay', 'node')]
     rounds: dict = {}
@@ -394,6 +395,26 @@ def end_to_end_stage(seconds: float = END_TO_END_SECONDS) -> dict:
     return {name: over_rounds(runs) for name, runs in rounds.items()}
 
 
+def transport_stage(robot: str, rounds: int = DEFAULT_ROUNDS,
+                    seconds: float = END_TO_END_SECONDS) -> dict:
+    """Run the node (default outputs) and the bare transport of its own outputs, interleaved."""
+    from wbk_ros.node.executors import DEFAULT_EXECUTOR
+    path, _, contacts = ROBOTS[robot]
+    model = RobotModel.from_file(robot_urdf(path))
+    q, v, names, positions, velocities = inputs(model)
+    driver_inputs = (list(names), positions.tolist(), velocities.tolist(),
+                     odometry(q[:7], v[:6], 'base_link'), [])
+    chosen = contacts[:2] if robot == 'talos' else contacts
+    kept: dict = {}
+    for kind in ('node', 'output relay') * rounds:
+        name = f'{kind} {DEFAULT_EXECUTOR} {robot} {len(chosen)}c'
+        first = name not in kept
+        kept.setdefault(name, []).append(end_to_end.run(
+            kind, DEFAULT_EXECUTOR, driver_inputs, robot_urdf(path), chosen,
+            len(model.link_names), seconds, capture=kind == 'node' and first))
+    return {name: over_rounds(runs) for name, runs in kept.items()}
+
+
 def over_rounds(rounds: list) -> dict:
     """
     Return one row from rounds of the same run.
@@ -407,14 +428,15 @@ def over_rounds(rounds: list) -> dict:
     return {**row, 'rounds': rounds}
 
 
-def print_end_to_end(result: dict) -> None:
+def print_end_to_end(result: dict, seconds: float = END_TO_END_SECONDS) -> None:
     counts = ', '.join(f'{name} x{len(row["rounds"])}' for name, row in result.items())
-    print(f'end to end, rounds of {END_TO_END_SECONDS:g} s ({counts}): lowest p50, p99, CPU and '
+    print(f'end to end, rounds of {seconds:g} s ({counts}): lowest p50, p99, CPU and '
           'rate; lost summed')
     print(f'{"end to end, 1 kHz":<18}{"p50 us":>9}{"p99 us":>9}{"rate Hz":>9}{"lost":>6}'
           f'{"CPU %":>7}{"p50/relay":>11}{"CPU/relay":>11}')
     for name, row in result.items():
-        relay = result['relay ' + name.split(' ', 1)[-1].replace('relay ', '')]
+        relay = result.get('relay ' + name.split(' ', 1)[-1].replace('relay ', ''),
+                           result.get(name.replace('node ', 'output relay '), row))
         print(f'{name:<18}{row["p50_us"]:>9.0f}{row["p99_us"]:>9.0f}{row["rate_hz"]:>9.1f}'
               f'{row["lost"]:>6}{row["cpu_percent"]:>7.1f}'
               f'{row["p50_us"] / relay["p50_us"]:>11.2f}'
@@ -426,8 +448,9 @@ def print_end_to_end(result: dict) -> None:
                   f'p50 {node["p50_us"] / raw["p50_us"]:.2f}x, '
                   f'CPU {node["cpu_percent"] / raw["cpu_percent"]:.2f}x')
         if name.startswith('output relay '):
-            node = result['node ' + name.split()[-1]]
-            print(f'node {name.split()[-1]} against the bare transport of its own outputs '
+            setting = name[len('output relay '):]
+            node = result['node ' + setting]
+            print(f'node {setting} against the bare transport of its own outputs '
                   f'(output relay): p50 {node["p50_us"] / raw["p50_us"]:.2f}x, '
                   f'CPU {node["cpu_percent"] / raw["cpu_percent"]:.2f}x')
 
@@ -458,7 +481,7 @@ def main() -> int:
     report['talos 2 contacts, effort + leg odometry'] = contacts_row()
     report['talos 2 contacts, 2 task frames, drift, momentum, markers'] = controller_row()
     report['description refused [s]'] = refusal_row()
-    report['end_to_end'] = end_to_end_stage()
+    report['end_to_end'] = {**end_to_end_stage(), **transport_stage('solo12')}
     report['offline'] = offline.run(OFFLINE_SECONDS)
     report['scaling_us_per_link'] = scaling(rng)
     report['scaling_peak_rss_gb'] = peak_rss_gb()

@@ -22,17 +22,21 @@ VELOCITY_PASS = 'velocity pass'
 """Cache key set once a forward pass with this update's v ran (second-order or RNEA's)."""
 SECOND_ORDER_PASS = 'second-order pass'
 """Cache key set once the pass with v and zero joint acceleration ran."""
+JACOBIAN_PASS = 'jacobian pass'
+"""Cache key set once the joint Jacobians of this update's q were computed."""
 
 
 class WholeBodyKinematics:
     """
     Runs the Pinocchio work once per state; what it derives is cached until the next update.
 
-    Per update: forward kinematics and all joint Jacobians (one pass), all frame placements, the
-    contact Jacobians `{}_R J_c` in `reference_frame` R and each contact frame's twist `J_c v`.
-    Everything else (link poses, CoM, task quantities, drift, momentum) is computed on first
-    request and kept in one cache that `update()` clears. The methods below read the last
-    update; `Kinematics` is the handle that checks it is still the last.
+    Per update: forward kinematics (with v where given, one pass), all frame placements and each
+    contact frame's twist `{}_R v_i = J_i v` in `reference_frame` R, read from the pass's joint
+    velocities. Everything else (the Jacobians, link poses, CoM, task quantities, drift,
+    momentum) is computed on first request and kept in one cache that `update()` clears: the
+    default outputs need no Jacobian, and a pass over every joint's Jacobian costs as much as
+    the forward kinematics. The methods below read the last update; `Kinematics` is the
+    handle that checks it is still the last.
     """
 
     def __init__(self, model: RobotModel, links: Optional[Sequence[str]] = None,
@@ -61,8 +65,6 @@ class WholeBodyKinematics:
         """The last update was given v."""
         self.v = np.zeros(model.nv)
         """The velocity of the last update that had one (independent coordinates)."""
-        self.contact_jacobians: list = [None] * len(self.contact_ids)
-        """`{}_R J_i`, the 6 x nv Jacobian of each contact frame at the last update."""
         self._coupling = model.coupling
         """Set where mimic joints are driven here: Pinocchio runs the full q, v."""
         self.link_pose_reader = FramePoseReader(self.data, [model.frame_id(name, 'link')
@@ -107,26 +109,25 @@ class WholeBodyKinematics:
         """Compute the kinematics of configuration q and, if given, velocity v."""
         model, data, frame = self.model.pin_model, self.data, self.reference_frame
         coupling = self._coupling
-        self._cache.clear()
+        cache = self._cache
+        cache.clear()
         self._q = q = q if coupling is None else coupling.expand_q(q)
         self.has_velocity = has_velocity = v is not None
         if has_velocity:
             self.v[:] = v
-        if self.second_order and has_velocity:
-            pin.forwardKinematics(model, data, q, self.full_velocity(), self._zero_a)
-            pin.computeJointJacobians(model, data)
-            self._cache[SECOND_ORDER_PASS] = self._cache[VELOCITY_PASS] = True
+            if self.second_order:
+                pin.forwardKinematics(model, data, q, self.full_velocity(), self._zero_a)
+                cache[SECOND_ORDER_PASS] = True
+            else:
+                pin.forwardKinematics(model, data, q, self.full_velocity())
+            cache[VELOCITY_PASS] = True
         else:
-            pin.computeJointJacobians(model, data, q)
+            pin.forwardKinematics(model, data, q)
         pin.updateFramePlacements(model, data)
-        jacobians = self.contact_jacobians
-        for k, frame_id in enumerate(self.contact_ids):
-            jacobian = pin.getFrameJacobian(model, data, frame_id, frame)
-            jacobians[k] = jacobian if coupling is None else jacobian.dot(coupling.fold)
         if has_velocity:
-            velocity = self.v
-            for jacobian, twist in zip(jacobians, self._velocities):
-                jacobian.dot(velocity, twist)
+            frame_velocity = pin.getFrameVelocity
+            for frame_id, twist in zip(self.contact_ids, self._velocities):
+                twist[:] = frame_velocity(model, data, frame_id, frame).vector
             if not self._residual_is_view:
                 self._velocities.reshape(-1).take(self._constraint_rows, 0, self._residual,
                                                   'clip')
@@ -148,17 +149,35 @@ class WholeBodyKinematics:
             self._cache['poses'] = True
         return self._read_only['poses']
 
+    def contact_jacobians(self) -> list:
+        """`{}_R J_i`, the 6 x nv Jacobian of each contact frame in R."""
+        jacobians = self._cache.get('contact jacobians')
+        if jacobians is None:
+            jacobians = self._cache['contact jacobians'] = self._frame_jacobians(
+                self.contact_ids, self.reference_frame)
+        return jacobians
+
     def aligned_contact_jacobians(self) -> list:
         """`{}_W J_i` of each contact frame, in LOCAL_WORLD_ALIGNED (its own frame, world axes)."""
         if self.reference_frame == LWA:
-            return self.contact_jacobians
+            return self.contact_jacobians()
         aligned = self._cache.get('aligned')
         if aligned is None:
-            model, data = self.model.pin_model, self.data
-            aligned = self._cache['aligned'] = [
-                self.independent(pin.getFrameJacobian(model, data, frame_id, LWA))
-                for frame_id in self.contact_ids]
+            aligned = self._cache['aligned'] = self._frame_jacobians(self.contact_ids, LWA)
         return aligned
+
+    def _frame_jacobians(self, frame_ids: Sequence[int], frame: pin.ReferenceFrame) -> list:
+        """Return the frames' Jacobians in `frame`, in the independent joints."""
+        self._joint_jacobians()
+        model, data = self.model.pin_model, self.data
+        return [self.independent(pin.getFrameJacobian(model, data, frame_id, frame))
+                for frame_id in frame_ids]
+
+    def _joint_jacobians(self) -> None:
+        """Compute every joint's Jacobian at this update's placements, once."""
+        if JACOBIAN_PASS not in self._cache:
+            pin.computeJointJacobians(self.model.pin_model, self.data)
+            self._cache[JACOBIAN_PASS] = True
 
     def stacked_aligned_contact_jacobian(self) -> np.ndarray:
         """Return the constraint rows of every `{}_W J_i` stacked: the (rows * n, nv) J_c."""
@@ -172,10 +191,8 @@ class WholeBodyKinematics:
         """`{}_R J_t`, the 6 x nv Jacobian of each task frame in R."""
         jacobians = self._cache.get('task jacobians')
         if jacobians is None:
-            model, data, frame = self.model.pin_model, self.data, self.reference_frame
-            jacobians = self._cache['task jacobians'] = [
-                self.independent(pin.getFrameJacobian(model, data, i, frame))
-                for i in self.task_ids]
+            jacobians = self._cache['task jacobians'] = self._frame_jacobians(
+                self.task_ids, self.reference_frame)
         return jacobians
 
     def task_poses(self) -> np.ndarray:
@@ -282,19 +299,25 @@ class WholeBodyKinematics:
     def center_of_mass(self) -> tuple:
         """Return (position [m], velocity [m/s]) of the CoM in the world frame, read-only."""
         if 'com' not in self._cache:
+            data = self.data
             if VELOCITY_PASS in self._cache:
-                pin.centerOfMass(self.model.pin_model, self.data, pin.KinematicLevel.VELOCITY,
-                                 False)
-                self._com[0], self._com[1] = self.data.com[0], self.data.vcom[0]
+                pin.centerOfMass(self.model.pin_model, data, pin.KinematicLevel.VELOCITY, False)
+                self._com[1] = data.vcom[0]
             else:
-                jacobian = pin.jacobianCenterOfMass(self.model.pin_model, self.data, False)
-                if self._coupling is not None:
-                    jacobian = jacobian.dot(self._coupling.fold)
-                com = self._pinocchio_com
-                self._com[0] = self.data.com[0] if com is None else com
-                jacobian.dot(self.v, self._com[1])
+                pin.centerOfMass(self.model.pin_model, data, pin.KinematicLevel.POSITION, False)
+                self._com[1] = 0.0
+            com = self._pinocchio_com
+            self._com[0] = data.com[0] if com is None else com
             self._cache['com'] = True
         return self._read_only['com'], self._read_only['com_velocity']
+
+    def contact_world_velocities(self) -> np.ndarray:
+        """(n, 3) world linear velocities of the contact frames' origins, from the pass's."""
+        if self.reference_frame == LWA:
+            return self._velocities[:, :3].copy()
+        model, data = self.model.pin_model, self.data
+        return np.array([pin.getFrameVelocity(model, data, frame_id, LWA).linear
+                         for frame_id in self.contact_ids]).reshape(-1, 3)
 
     def frame_placement(self, frame_id: int) -> pin.SE3:
         """World placement `world_M_frame` of the frame with Pinocchio index `frame_id`."""
@@ -302,8 +325,7 @@ class WholeBodyKinematics:
 
     def frame_jacobian(self, frame_id: int, reference_frame: pin.ReferenceFrame) -> np.ndarray:
         """6 x nv Jacobian of a frame's twist [linear; angular] in `reference_frame`."""
-        return self.independent(pin.getFrameJacobian(self.model.pin_model, self.data, frame_id,
-                                                     reference_frame))
+        return self._frame_jacobians((frame_id,), reference_frame)[0]
 
 
 class Kinematics:
@@ -368,9 +390,9 @@ class Kinematics:
     def contact_jacobian(self) -> np.ndarray:
         """Stacked contact Jacobian `{}_R J_c`: rows-per-contact x nv blocks, contact order."""
         owner = self._check()
-        if not owner.contact_jacobians:
+        if not owner.contact_ids:
             return np.zeros((0, owner.model.nv))
-        return stack_rows(owner.contact_jacobians, owner.contact_rows)
+        return stack_rows(owner.contact_jacobians(), owner.contact_rows)
 
     def aligned_contact_jacobians(self) -> list:
         """Each contact frame's 6 x nv `{}_W J_i` in LOCAL_WORLD_ALIGNED (read-only use)."""
@@ -440,9 +462,7 @@ class Kinematics:
 
     def contact_world_velocities(self) -> np.ndarray:
         """(n, 3) world linear velocities of the contact frames' origins."""
-        owner = self._velocity_owner('contact velocity')
-        return np.array([jacobian[:3].dot(owner.v)
-                         for jacobian in owner.aligned_contact_jacobians()]).reshape(-1, 3)
+        return self._velocity_owner('contact velocity').contact_world_velocities()
 
     def task_placements(self) -> list:
         """(rotation, translation) of each task frame in the world (copies)."""

@@ -1,11 +1,15 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The held robot state (q, v), assembled by name from base odometry and joint messages."""
+"""
+The held robot state (q, v), assembled by name from base odometry and joint messages.
+
+Each message's values are checked and written in one compiled call (`_merge.c`); where the
+helper was not built (a source tree imported as it is) numpy does the same.
+"""
 
 from dataclasses import dataclass
 import math
-import operator
-from typing import Callable, Optional, Sequence
+from typing import Optional, Sequence
 
 import numpy as np
 import pinocchio as pin
@@ -21,6 +25,11 @@ from wbk_ros.core.errors import (
     ZeroQuaternionError,
 )
 from wbk_ros.core.model import JointKind, RobotModel
+
+try:
+    from wbk_ros.core import _merge
+except ImportError:
+    _merge = None
 
 QUATERNION_NORM_TOLERANCE = 1e-3
 """A quaternion with |norm - 1| below this is normalized; above it is refused."""
@@ -44,8 +53,6 @@ class JointUpdate:
 
 Index = 'slice | np.ndarray'
 """Positions in an array: a slice where they run contiguously (cheaper to index), else indices."""
-Picker = Callable[[Sequence[float]], Sequence[float]]
-"""Takes a message's values at some positions, in order: `operator.itemgetter` of an Index."""
 
 
 @dataclass(frozen=True)
@@ -53,14 +60,10 @@ class _NameLayout:
     """Precomputed index maps from one message name list into q, v and the known-flags."""
 
     size: int
-    msg_scalar: Picker
-    q_scalar: Index
-    msg_unbounded: Optional[Picker]
-    """None when the message names no continuous joint."""
-    q_cos: Optional[np.ndarray]
-    q_sin: Optional[np.ndarray]
-    msg_all: Picker
-    v_all: Index
+    maps: tuple
+    """(scalar_from, scalar_to, cos_from, cos_to, v_from, v_to), intp arrays: the message's
+    positions of scalar joints into q, of continuous joints into q's (cos, sin) pairs, and of
+    every joint into v."""
     slots: Index
     drives_joints: bool
     """The message names at least one joint of the model."""
@@ -169,18 +172,12 @@ class RobotState:
         """
         if not self.model.floating_base:
             raise ConfigError(f'model "{self.model.name}" has a fixed base; it takes no odometry')
-        values = (*position, *orientation, *linear, *angular)
-        if (len(position), len(orientation), len(values)) != (3, 4, 13):
+        if (len(position), len(orientation), len(linear), len(angular)) != (3, 4, 3, 3):
             raise LengthMismatchError('base pose needs 3 + 4 values and twist 3 + 3')
-        _check_values(values, 'base pose or twist')
-        x, y, z, w = _unit_quaternion(*values[3:7])
-        if self._base_is_root:
-            self.q[0:7] = (*values[:3], x, y, z, w)
-            self.v[0:6] = values[7:]
-        else:
-            world_M_base = pin.XYZQUATToSE3(np.array([*values[:3], x, y, z, w]))
-            self.q[0:7] = pin.SE3ToXYZQUAT(world_M_base * self._base_M_root)
-            self.v[0:6] = self._base_twist_to_root @ np.array(values[7:])
+        if not (self._base_is_root and _merge is not None and not _merge.root(
+                position, orientation, linear, angular, self.q, self.v, MAX_MAGNITUDE, ZERO_NORM,
+                QUATERNION_NORM_TOLERANCE)):
+            self._set_base_values((*position, *orientation, *linear, *angular))
         if len(twist_covariance) == 36:
             covariance = np.array(twist_covariance).reshape(6, 6)
             if not self._base_is_root:
@@ -188,6 +185,18 @@ class RobotState:
                 covariance = to_root.dot(covariance).dot(to_root.T)
             self.twist_covariance = covariance
         self.base_known = True
+
+    def _set_base_values(self, values: tuple) -> None:
+        """Check and write base pose and twist (13 values) without the compiled helper."""
+        _check_values(values, 'base pose or twist')
+        pose = (*values[:3], *_unit_quaternion(*values[3:7]))
+        if self._base_is_root:
+            self.q[0:7] = pose
+            self.v[0:6] = values[7:]
+        else:
+            world_M_base = pin.XYZQUATToSE3(np.array(pose))
+            self.q[0:7] = pin.SE3ToXYZQUAT(world_M_base * self._base_M_root)
+            self.v[0:6] = self._base_twist_to_root @ np.array(values[7:])
 
     def set_joints(self, names: Sequence[str], positions: Sequence[float] = (),
                    velocities: Sequence[float] = (),
@@ -206,22 +215,21 @@ class RobotState:
             raise NoKnownJointsError(
                 f'none of the {layout.size} joint names is a joint of model "{self.model.name}"',
                 layout.update.unknown)
-        pos = _values(positions, layout.size, 'position')
-        vel = _values(velocities, layout.size, 'velocity')
+        pos = _flat(positions, layout.size, 'position')
+        vel = _flat(velocities, layout.size, 'velocity')
         if efforts is not None:
-            self._set_efforts(layout, _values(efforts, layout.size, 'effort'))
-        q = self.q
-        if pos is not None:
-            q[layout.q_scalar] = layout.msg_scalar(pos)
-            if layout.msg_unbounded is not None:
-                angles = layout.msg_unbounded(pos)
-                q[layout.q_cos] = tuple(map(math.cos, angles))
-                q[layout.q_sin] = tuple(map(math.sin, angles))
-            if not self._joints_complete:
-                self._position_known[layout.slots] = True
-                self._joints_complete = bool(np.logical_and.reduce(self._position_known))
-        if vel is not None:
-            self.v[layout.v_all] = layout.msg_all(vel)
+            efforts = _flat(efforts, layout.size, 'effort')
+            _check_values(efforts, 'joint effort')
+        if (_merge.joints(pos, vel, *layout.maps, self.q, self.v, MAX_MAGNITUDE)
+                if _merge is not None else _merge_joints(pos, vel, layout.maps, self.q, self.v)):
+            _check_values(pos, 'joint position')
+            _check_values(vel, 'joint velocity')
+        if efforts is not None:
+            self._set_efforts(layout, efforts or None)
+        if pos and not self._joints_complete:
+            self._position_known[layout.slots] = True
+            self._joints_complete = bool(np.logical_and.reduce(self._position_known))
+        if vel:
             if not self._velocities_complete:
                 self._velocity_known[layout.slots] = True
                 self._velocities_complete = bool(np.logical_and.reduce(self._velocity_known))
@@ -235,7 +243,8 @@ class RobotState:
             self._effort_known[layout.slots] = False
             self._efforts_complete = False
             return
-        self.tau[layout.v_all] = layout.msg_all(efforts)
+        _, _, _, _, v_from, v_to = layout.maps
+        self.tau[v_to] = np.asarray(efforts, dtype=float)[v_from]
         if not self._efforts_complete:
             self._effort_known[layout.slots] = True
             self._efforts_complete = bool(np.logical_and.reduce(self._effort_known))
@@ -255,8 +264,7 @@ class RobotState:
 
     def _build_layout(self, names: tuple) -> _NameLayout:
         slots = self.model.joint_slots
-        msg_scalar, q_scalar, msg_unbounded, q_cos = [], [], [], []
-        msg_all, v_all, slot_ids = [], [], []
+        scalar_from, scalar_to, cos_from, cos_to, v_from, v_to, slot_ids = ([] for _ in range(7))
         unknown, mimic = [], []
         if len(set(names)) != len(names):
             twice = sorted({name for name in names if names.count(name) > 1})
@@ -267,22 +275,18 @@ class RobotState:
                 (mimic if name in self._mimic else unknown).append(name)
                 continue
             if slot.kind is JointKind.SCALAR:
-                msg_scalar.append(i)
-                q_scalar.append(slot.idx_q)
+                scalar_from.append(i)
+                scalar_to.append(slot.idx_q)
             else:
-                msg_unbounded.append(i)
-                q_cos.append(slot.idx_q)
-            msg_all.append(i)
-            v_all.append(slot.idx_v)
+                cos_from.append(i)
+                cos_to.append(slot.idx_q)
+            v_from.append(i)
+            v_to.append(slot.idx_v)
             slot_ids.append(self._slot_index[name])
-
-        cos_at = np.array(q_cos, dtype=np.intp)
-        return _NameLayout(
-            len(names), _picker(msg_scalar), _index(q_scalar),
-            _picker(msg_unbounded) if msg_unbounded else None,
-            cos_at if q_cos else None, cos_at + 1 if q_cos else None,
-            _picker(msg_all), _index(v_all), _index(slot_ids), bool(slot_ids),
-            JointUpdate(tuple(unknown), tuple(mimic)))
+        maps = tuple(np.array(indices, dtype=np.intp)
+                     for indices in (scalar_from, scalar_to, cos_from, cos_to, v_from, v_to))
+        return _NameLayout(len(names), maps, _index(slot_ids), bool(slot_ids),
+                           JointUpdate(tuple(unknown), tuple(mimic)))
 
 
 def _index(positions: list) -> Index:
@@ -292,26 +296,37 @@ def _index(positions: list) -> Index:
     return np.array(positions, dtype=np.intp)
 
 
-def _picker(positions: list) -> Picker:
-    """Return the function taking a sequence's items at `positions`, as a sequence."""
-    index = _index(positions) if positions else slice(0, 0)
-    if isinstance(index, slice):
-        return operator.itemgetter(index)
-    return operator.itemgetter(*positions)
-
-
-def _values(values: Sequence[float], size: int, what: str) -> Optional[Sequence[float]]:
-    """Message array as a flat sequence, None if absent; refuses bad lengths and values."""
+def _flat(values: Sequence[float], size: int, what: str) -> Sequence[float]:
+    """Return a message array as a flat sequence, () if absent; refuse a wrong length."""
     if len(values) == 0:
-        return None
+        return ()
     if isinstance(values, np.ndarray):
         if values.ndim != 1:
             raise LengthMismatchError(f'joint {what} values must be a flat sequence')
         values = values.tolist()
     if len(values) != size:
         raise LengthMismatchError(f'{len(values)} {what} values for {size} joint names')
-    _check_values(values, f'joint {what}')
     return values
+
+
+def _merge_joints(positions: Sequence[float], velocities: Sequence[float], maps: tuple,
+                  q: np.ndarray, v: np.ndarray) -> int:
+    """Do what `_merge.joints` does, with numpy: 1 (nothing written) if a value is refused."""
+    if not (_within(positions) and _within(velocities)):
+        return 1
+    scalar_from, scalar_to, cos_from, cos_to, v_from, v_to = maps
+    if len(positions):
+        values = np.asarray(positions, dtype=float)
+        q[scalar_to] = values[scalar_from]
+        q[cos_to] = np.cos(values[cos_from])
+        q[cos_to + 1] = np.sin(values[cos_from])
+    if len(velocities):
+        v[v_to] = np.asarray(velocities, dtype=float)[v_from]
+    return 0
+
+
+def _within(values: Sequence[float]) -> bool:
+    return all(abs(value) <= MAX_MAGNITUDE for value in values)
 
 
 def _check_values(values: Sequence[float], what: str) -> None:

@@ -109,29 +109,29 @@ class OutputEncoder:
         return opened
 
     def send(self, result: UpdateResult, world_frame: str, base_frame: str) -> None:
-        """Copy `result` into the outputs and send them (leg odometry in `base_frame`)."""
+        """
+        Copy `result` into the outputs and send them (leg odometry in `base_frame`).
+
+        Every number is written before the first message is sent, and the messages then go out
+        in one loop: the transport's code runs back to back, as warm as in a bare relay.
+        """
         if result.with_base:
             if world_frame != self._world_frame:
                 self._frame_outputs(world_frame)
             k = result.kinematics
             stamp_messages(self._stamped, *result.stamp)
-            poses = self._framed_poses
-            k.write_link_poses(poses.values)
-            self._send_poses(poses.buffer)
+            k.write_link_poses(self._framed_poses.values)
             if self.with_com:
-                com = self._framed_com
-                com.values[:] = k.com()
-                self._send_com(com.buffer)
+                self._framed_com.values[:] = k.com()
             if self.with_jacobian:
                 self.jacobian.values[:] = k.contact_jacobian()
-                self._send_jacobian(self.jacobian.buffer)
             if k.has_velocity:
-                self._send_velocities(k)
+                self._write_velocities(k)
             if self.measures_forces:
                 self.states.values[:] = result.contact_states
-                self._send_states(self.states.buffer)
                 self.forces.values[:] = result.normal_forces
-                self._send_forces(self.forces.buffer)
+            for send, buffer in self._batches[k.has_velocity]:
+                send(buffer)
             if self.controller is not None:
                 self.controller.send(k, result.stamp, world_frame)
             if self.markers is not None and self.markers.due(result.received_ns):
@@ -150,17 +150,12 @@ class OutputEncoder:
         message.stamp(*result.stamp)
         self._send_leg(message.buffer)
 
-    def _send_velocities(self, k) -> None:
+    def _write_velocities(self, k) -> None:
         if self.with_com:
-            velocity = self._framed_com_velocity
-            velocity.values[:] = k.com_velocity()
-            self._send_com_velocity(velocity.buffer)
+            self._framed_com_velocity.values[:] = k.com_velocity()
         self._residual_values[:] = k.contact_residual()
-        self._send_residual(self.residual.buffer)
-        for message, send_twist, twist in zip(self._framed_twists, self.send_twists,
-                                              k.contact_velocities()):
+        for message, twist in zip(self._framed_twists, k.contact_velocities()):
             message.values[:] = twist
-            send_twist(message.buffer)
 
     def _frame_outputs(self, world_frame: str) -> None:
         """Lay out the stamped outputs for a new world frame (contact twists in LOCAL excepted)."""
@@ -172,7 +167,27 @@ class OutputEncoder:
         self._stamped = [self._framed_poses, self._framed_com, self._framed_com_velocity,
                          *self._framed_twists]
         """The messages whose header stamp every update rewrites."""
+        self._batches = (self._batch(False), self._batch(True))
+        """(sender, bytes) of every per-update message, without and with velocity."""
         self._world_frame = world_frame
+
+    def _batch(self, with_velocity: bool) -> tuple:
+        """Return (sender, bytes) of the per-update messages in the order they are sent."""
+        batch = [(self._send_poses, self._framed_poses.buffer)]
+        if self.with_com:
+            batch.append((self._send_com, self._framed_com.buffer))
+        if self.with_jacobian:
+            batch.append((self._send_jacobian, self.jacobian.buffer))
+        if with_velocity:
+            if self.with_com:
+                batch.append((self._send_com_velocity, self._framed_com_velocity.buffer))
+            batch.append((self._send_residual, self.residual.buffer))
+            batch += [(send, message.buffer)
+                      for send, message in zip(self.send_twists, self._framed_twists)]
+        if self.measures_forces:
+            batch += [(self._send_states, self.states.buffer),
+                      (self._send_forces, self.forces.buffer)]
+        return tuple(batch)
 
     @property
     def own_outputs(self) -> tuple:

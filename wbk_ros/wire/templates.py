@@ -25,7 +25,7 @@ import numpy as np
 from rclpy.serialization import deserialize_message, serialize_message
 from std_msgs.msg import Float64MultiArray, UInt8MultiArray
 
-from wbk_ros.wire.cdr import CdrWriter, LayoutError, STAMP, STAMP_BYTES, write_stamp
+from wbk_ros.wire.cdr import CdrWriter, LayoutError, STAMP, STAMP_OFFSET, write_stamp
 
 PROBE_STAMP = (0x1A2B3C4D, 0x05060708)
 """The stamp a layout is checked with: every byte of it differs from a zero stamp's."""
@@ -98,10 +98,10 @@ class SerializedMessage:
 
 
 def stamp_messages(messages: Sequence[SerializedMessage], sec: int, nanosec: int) -> None:
-    """Set the header stamp of several stamped messages (packed once)."""
-    stamp = STAMP.pack(sec, nanosec)
+    """Set the header stamp of several stamped messages."""
+    pack_into = STAMP.pack_into
     for message in messages:
-        message.buffer[STAMP_BYTES] = stamp
+        pack_into(message.buffer, STAMP_OFFSET, sec, nanosec)
 
 
 class FramedMessage:

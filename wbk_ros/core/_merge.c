@@ -1,0 +1,326 @@
+/*
+ * Copyright 2026 wbk_ros developers
+ * SPDX-License-Identifier: Apache-2.0
+ *
+ * One input's values merged into the held q and v, in one call: checked first, written only if
+ * every value is finite and within the bound, so a refused message changes nothing.
+ *
+ * In Python the same merge takes a dozen calls (length and value checks, pickers, numpy index
+ * assignments, cos and sin of continuous joints); at 1 kHz, with the caches cold between
+ * messages, those calls cost more than the kinematics.
+ */
+
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+
+#define STACK_VALUES 256
+
+enum { MERGED = 0, REFUSED_VALUES = 1, ZERO_QUATERNION = 2, NON_UNIT_QUATERNION = 3 };
+
+/* Read a sequence of numbers into out (count items); -1 with an error set if one is not a
+ * number. */
+static int read_numbers(PyObject *sequence, double *out, Py_ssize_t count)
+{
+    PyObject **items = PySequence_Fast_ITEMS(sequence);
+    for (Py_ssize_t i = 0; i < count; ++i) {
+        PyObject *item = items[i];
+        out[i] = PyFloat_CheckExact(item) ? PyFloat_AS_DOUBLE(item) : PyFloat_AsDouble(item);
+        if (out[i] == -1.0 && PyErr_Occurred()) {
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static int within(const double *values, Py_ssize_t count, double limit)
+{
+    for (Py_ssize_t i = 0; i < count; ++i) {
+        if (!(fabs(values[i]) <= limit)) { /* false for NaN too */
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* A C-contiguous buffer of `itemsize` items, writable if asked; -1 with an error otherwise. */
+static int get_buffer(PyObject *object, Py_buffer *view, Py_ssize_t itemsize, int writable,
+                      const char *what)
+{
+    if (PyObject_GetBuffer(object, view, PyBUF_C_CONTIGUOUS | (writable ? PyBUF_WRITABLE : 0))
+        < 0) {
+        return -1;
+    }
+    if (view->itemsize != itemsize) {
+        PyErr_Format(PyExc_TypeError, "%s: items of %zd bytes, %zd needed", what,
+                     view->itemsize, itemsize);
+        PyBuffer_Release(view);
+        return -1;
+    }
+    return 0;
+}
+
+/* The index maps of one name list: message position -> q or v index, pairwise. */
+typedef struct {
+    Py_buffer scalar_from, scalar_to, cos_from, cos_to, v_from, v_to;
+    int taken;
+} Maps;
+
+static void release_maps(Maps *maps)
+{
+    Py_buffer *views[] = {&maps->scalar_from, &maps->scalar_to, &maps->cos_from,
+                          &maps->cos_to, &maps->v_from, &maps->v_to};
+    for (int i = 0; i < maps->taken; ++i) {
+        PyBuffer_Release(views[i]);
+    }
+}
+
+static int take_maps(PyObject *const *args, Maps *maps)
+{
+    Py_buffer *views[] = {&maps->scalar_from, &maps->scalar_to, &maps->cos_from,
+                          &maps->cos_to, &maps->v_from, &maps->v_to};
+    maps->taken = 0;
+    for (int i = 0; i < 6; ++i) {
+        if (get_buffer(args[i], views[i], sizeof(Py_ssize_t), 0, "index map") < 0) {
+            release_maps(maps);
+            return -1;
+        }
+        maps->taken = i + 1;
+    }
+    if (maps->scalar_from.len != maps->scalar_to.len || maps->cos_from.len != maps->cos_to.len
+        || maps->v_from.len != maps->v_to.len) {
+        PyErr_SetString(PyExc_ValueError, "index maps come in pairs of equal length");
+        release_maps(maps);
+        return -1;
+    }
+    return 0;
+}
+
+static Py_ssize_t items(const Py_buffer *view)
+{
+    return view->len / (Py_ssize_t)sizeof(Py_ssize_t);
+}
+
+/* Check the indices a merge uses against the sizes they read and write; -1 with an error. */
+static int check_map(const Py_buffer *from, const Py_buffer *to, Py_ssize_t count,
+                     Py_ssize_t size)
+{
+    const Py_ssize_t *source = from->buf, *target = to->buf;
+    for (Py_ssize_t i = 0; i < items(from); ++i) {
+        if (source[i] < 0 || source[i] >= count || target[i] < 0 || target[i] >= size) {
+            PyErr_SetString(PyExc_IndexError, "index map out of range");
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static void scatter(const Py_buffer *from_view, const Py_buffer *to_view, const double *values,
+                    double *out)
+{
+    const Py_ssize_t *from = from_view->buf, *to = to_view->buf;
+    for (Py_ssize_t i = 0; i < items(from_view); ++i) {
+        out[to[i]] = values[from[i]];
+    }
+}
+
+static void scatter_angles(const Py_buffer *from_view, const Py_buffer *to_view,
+                           const double *values, double *q)
+{
+    const Py_ssize_t *from = from_view->buf, *to = to_view->buf;
+    for (Py_ssize_t i = 0; i < items(from_view); ++i) {
+        q[to[i]] = cos(values[from[i]]);
+        q[to[i] + 1] = sin(values[from[i]]);
+    }
+}
+
+/* Check both arrays of numbers, then scatter them; the status, or -1 with an error set. */
+static int merge(PyObject *positions, PyObject *velocities, const Maps *maps, Py_buffer *q,
+                 Py_buffer *v, double limit)
+{
+    const Py_ssize_t n_positions = PySequence_Fast_GET_SIZE(positions);
+    const Py_ssize_t n_velocities = PySequence_Fast_GET_SIZE(velocities);
+    const Py_ssize_t nq = q->len / (Py_ssize_t)sizeof(double);
+    const Py_ssize_t nv = v->len / (Py_ssize_t)sizeof(double);
+    double stack[2 * STACK_VALUES];
+    double *values = stack;
+    int status = MERGED;
+
+    if ((n_positions
+         && (check_map(&maps->scalar_from, &maps->scalar_to, n_positions, nq) < 0
+             || check_map(&maps->cos_from, &maps->cos_to, n_positions, nq - 1) < 0))
+        || (n_velocities && check_map(&maps->v_from, &maps->v_to, n_velocities, nv) < 0)) {
+        return -1;
+    }
+    if (n_positions + n_velocities > 2 * STACK_VALUES
+        && (values = PyMem_Malloc((n_positions + n_velocities) * sizeof(double))) == NULL) {
+        PyErr_NoMemory();
+        return -1;
+    }
+    double *position_values = values, *velocity_values = values + n_positions;
+    if (read_numbers(positions, position_values, n_positions) < 0
+        || read_numbers(velocities, velocity_values, n_velocities) < 0) {
+        status = -1;
+    } else if (!within(values, n_positions + n_velocities, limit)) {
+        status = REFUSED_VALUES;
+    } else {
+        if (n_positions) {
+            scatter(&maps->scalar_from, &maps->scalar_to, position_values, q->buf);
+            scatter_angles(&maps->cos_from, &maps->cos_to, position_values, q->buf);
+        }
+        if (n_velocities) {
+            scatter(&maps->v_from, &maps->v_to, velocity_values, v->buf);
+        }
+    }
+    if (values != stack) {
+        PyMem_Free(values);
+    }
+    return status;
+}
+
+static PyObject *joints(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    Py_buffer q, v;
+    Maps maps;
+    PyObject *positions, *velocities;
+    int status = -1;
+
+    (void)module;
+    if (nargs != 11) {
+        PyErr_SetString(PyExc_TypeError,
+                        "joints(positions, velocities, scalar_from, scalar_to, cos_from, cos_to, "
+                        "v_from, v_to, q, v, limit) takes 11 arguments");
+        return NULL;
+    }
+    double limit = PyFloat_AsDouble(args[10]);
+    if (limit == -1.0 && PyErr_Occurred()) {
+        return NULL;
+    }
+    if ((positions = PySequence_Fast(args[0], "positions: a sequence")) == NULL) {
+        return NULL;
+    }
+    if ((velocities = PySequence_Fast(args[1], "velocities: a sequence")) == NULL) {
+        Py_DECREF(positions);
+        return NULL;
+    }
+    if (take_maps(args + 2, &maps) == 0) {
+        if (get_buffer(args[8], &q, sizeof(double), 1, "q") == 0) {
+            if (get_buffer(args[9], &v, sizeof(double), 1, "v") == 0) {
+                status = merge(positions, velocities, &maps, &q, &v, limit);
+                PyBuffer_Release(&v);
+            }
+            PyBuffer_Release(&q);
+        }
+        release_maps(&maps);
+    }
+    Py_DECREF(velocities);
+    Py_DECREF(positions);
+    return status < 0 ? NULL : PyLong_FromLong(status);
+}
+
+/* The root's q[0:7] (position, unit quaternion) and v[0:6] from 13 numbers, checked first. */
+static int merge_root(const double *values, double *q, double *v, double limit,
+                      double zero_norm, double tolerance)
+{
+    if (!within(values, 13, limit)) {
+        return REFUSED_VALUES;
+    }
+    double norm = sqrt(values[3] * values[3] + values[4] * values[4] + values[5] * values[5]
+                       + values[6] * values[6]);
+    if (norm < zero_norm) {
+        return ZERO_QUATERNION;
+    }
+    if (!(fabs(norm - 1.0) < tolerance)) {
+        return NON_UNIT_QUATERNION;
+    }
+    for (int i = 0; i < 3; ++i) {
+        q[i] = values[i];
+    }
+    for (int i = 3; i < 7; ++i) {
+        q[i] = values[i] / norm;
+    }
+    for (int i = 0; i < 6; ++i) {
+        v[i] = values[7 + i];
+    }
+    return MERGED;
+}
+
+static PyObject *root(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    static const Py_ssize_t sizes[] = {3, 4, 3, 3};
+    double values[13], limit, zero_norm, tolerance;
+    Py_buffer q, v;
+    int status, at = 0;
+
+    (void)module;
+    if (nargs != 9) {
+        PyErr_SetString(PyExc_TypeError,
+                        "root(position, orientation, linear, angular, q, v, limit, zero_norm, "
+                        "tolerance) takes 9 arguments");
+        return NULL;
+    }
+    for (int part = 0; part < 4; ++part) {
+        PyObject *sequence = PySequence_Fast(args[part], "a sequence of numbers");
+        if (sequence == NULL) {
+            return NULL;
+        }
+        if (PySequence_Fast_GET_SIZE(sequence) != sizes[part]) {
+            Py_DECREF(sequence);
+            PyErr_SetString(PyExc_ValueError, "base pose needs 3 + 4 values and twist 3 + 3");
+            return NULL;
+        }
+        status = read_numbers(sequence, values + at, sizes[part]);
+        Py_DECREF(sequence);
+        if (status < 0) {
+            return NULL;
+        }
+        at += (int)sizes[part];
+    }
+    limit = PyFloat_AsDouble(args[6]);
+    zero_norm = PyFloat_AsDouble(args[7]);
+    tolerance = PyFloat_AsDouble(args[8]);
+    if (PyErr_Occurred()) {
+        return NULL;
+    }
+    if (get_buffer(args[4], &q, sizeof(double), 1, "q") < 0) {
+        return NULL;
+    }
+    if (get_buffer(args[5], &v, sizeof(double), 1, "v") < 0) {
+        PyBuffer_Release(&q);
+        return NULL;
+    }
+    if (q.len < 7 * (Py_ssize_t)sizeof(double) || v.len < 6 * (Py_ssize_t)sizeof(double)) {
+        PyErr_SetString(PyExc_ValueError, "q needs 7 values and v 6 for a floating base");
+        status = -1;
+    } else {
+        status = merge_root(values, q.buf, v.buf, limit, zero_norm, tolerance);
+    }
+    PyBuffer_Release(&v);
+    PyBuffer_Release(&q);
+    return status < 0 ? NULL : PyLong_FromLong(status);
+}
+
+static PyMethodDef methods[] = {
+    {"joints", (PyCFunction)(void (*)(void))joints, METH_FASTCALL,
+     "joints(positions, velocities, scalar_from, scalar_to, cos_from, cos_to, v_from, v_to, q, "
+     "v, limit) -> status\n\n"
+     "Write q[scalar_to] = positions[scalar_from], q[cos_to], q[cos_to + 1] = cos, sin of\n"
+     "positions[cos_from] and v[v_to] = velocities[v_from] (either sequence may be empty: absent)\n"
+     "if every value is finite with |value| <= limit: 0; else write nothing and return 1."},
+    {"root", (PyCFunction)(void (*)(void))root, METH_FASTCALL,
+     "root(position, orientation, linear, angular, q, v, limit, zero_norm, tolerance) -> status\n\n"
+     "Write q[0:7] (quaternion normalized) and v[0:6]: 0; or write nothing and return 1 (a value\n"
+     "not finite or beyond limit), 2 (quaternion norm below zero_norm), 3 (norm off 1 by\n"
+     "tolerance or more)."},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {
+    PyModuleDef_HEAD_INIT, "_merge",
+    "Input values merged into the held q and v, checked first, in one call.", -1, methods,
+};
+
+PyMODINIT_FUNC PyInit__merge(void)
+{
+    return PyModule_Create(&module);
+}
