@@ -1,6 +1,6 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""wbk_bag on two cores (the bag written in a process of its own) writes the one-core bytes."""
+"""wbk_bag on two cores (read ahead and written in processes of their own): the one-core bytes."""
 import sqlite3
 
 import pytest
@@ -15,7 +15,7 @@ def files(output) -> dict:
 
 @pytest.mark.parametrize('storage', ['mcap', 'sqlite3'])
 def test_two_jobs_write_the_bytes_of_one(tmp_path, storage):
-    bag = talos_bag(tmp_path, storage, count=600)
+    bag = talos_bag(tmp_path, storage, count=2300)
     for jobs in ('1', '2'):
         (tmp_path / jobs).mkdir()
         assert run(bag, '-o', tmp_path / jobs / 'out', '--jobs', jobs, '--storage',
@@ -24,7 +24,9 @@ def test_two_jobs_write_the_bytes_of_one(tmp_path, storage):
     assert list(one) == list(two)
     for name, data in one.items():
         assert data == two[name], name
-    assert read_bag(tmp_path / '1' / 'out') == read_bag(tmp_path / '2' / 'out')
+    written = read_bag(tmp_path / '1' / 'out')
+    assert written == read_bag(tmp_path / '2' / 'out')
+    assert len(written['/diagnostics']) == 2, 'a second of log time each: the reports compared'
 
 
 def test_a_damaged_bag_stops_at_the_same_message_on_two_jobs(tmp_path, capsys):

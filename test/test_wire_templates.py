@@ -9,6 +9,7 @@ computes from the CDR alignment rules, where the node's bytes must be zero.
 """
 import logging
 
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PointStamped, PoseArray, TwistStamped, Vector3Stamped
 from hypothesis import given, settings, strategies as st
 import numpy as np
@@ -24,6 +25,7 @@ from wbk_ros.pipeline.logs import ThrottledLog
 from wbk_ros.pipeline.processor import InputProcessor
 from wbk_ros.wire import conversions
 from wbk_ros.wire.cdr import LayoutError, STAMP, STAMP_BYTES
+from wbk_ros.wire.diagnostic_cdr import diagnostic_array_cdr
 from wbk_ros.wire.templates import (
     FramedMessage,
     SerializedMessage,
@@ -180,3 +182,17 @@ def test_every_output_is_rclpy_serialization_of_the_same_message(talos, referenc
         payloads = sink.payloads(f'~/contacts/{contact}/twist')
         assert len(payloads) == 1
         assert_same_bytes(payloads[0], stamped(msg, frame, stamp), 6)
+
+
+def test_a_diagnostic_array_serializes_to_the_same_bytes_each_time():
+    msg = DiagnosticArray()
+    msg.header.stamp.sec, msg.header.stamp.nanosec = 12, 345
+    msg.header.frame_id = 'odd'
+    for level, name in ((0, 'a'), (1, '/wbk: inputs'), (2, 'xyz\u00e9'), (3, '')):
+        msg.status.append(DiagnosticStatus(
+            level=bytes((level,)), name=name, message='m' * level, hardware_id='hw' * level,
+            values=[KeyValue(key='k' * i, value='v' * (3 - i)) for i in range(level + 1)]))
+    data = diagnostic_array_cdr(msg)
+    assert deserialize_message(data, DiagnosticArray) == msg
+    assert len(data) == len(serialize_message(msg))
+    assert diagnostic_array_cdr(deserialize_message(data, DiagnosticArray)) == data

@@ -16,6 +16,7 @@ from wbk_ros.bag import parameters, report
 from wbk_ros.bag.order import in_stamp_order
 from wbk_ros.bag.paths import OutputPaths, PathRefused
 from wbk_ros.bag.progress import progress_bar
+from wbk_ros.bag.read_ahead import read_ahead
 from wbk_ros.bag.reader import open_bag
 from wbk_ros.bag.records import BagDamage, BagError, Record
 from wbk_ros.bag.run_events import RunEvents
@@ -30,6 +31,7 @@ from wbk_ros.pipeline.diagnostics import diagnostics_message, take_snapshot
 from wbk_ros.pipeline.logs import ThrottledLog
 from wbk_ros.pipeline.processor import check_fits, DOES_NOT_FIT, InputProcessor
 from wbk_ros.pipeline.topic_names import wrench_topic
+from wbk_ros.wire.diagnostic_cdr import diagnostic_array_cdr
 
 STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
 INPUT_TYPES = {'joint_states': 'sensor_msgs/msg/JointState', 'odom': 'nav_msgs/msg/Odometry',
@@ -60,7 +62,7 @@ class BagRun:
         self.writer = bag_writer(paths.staging(), STORAGES[options.storage], options.jobs)
         self.sink = BagSink(self.writer, options.namespace)
         self.processor = InputProcessor(config, self.sink, lambda: self.sink.log_ns,
-                                        ThrottledLog(logging.getLogger('wbk_bag')))
+                                        ThrottledLog(logging.getLogger('wbk_bag')), timed=False)
         self._next_tick: Optional[int] = None
         """Log time of the next publish_rate tick."""
         self.record = (report.RunRecord(config.contact_frames, config.slip_threshold,
@@ -134,8 +136,12 @@ class BagRun:
         if self.processor.model is not None:
             self._say_missing_wrenches()
         report_diagnostics = self._report_diagnostics
+        joint_topic = self.topics['joint_states']
+
+        def ordered():
+            return in_stamp_order(self.bag.records(read), joint_topic)
         try:
-            for record in in_stamp_order(self.bag.records(read), self.topics['joint_states']):
+            for record in read_ahead(ordered) if self.options.jobs > 1 else ordered():
                 if tick is not None:
                     tick(record.log_ns)
                 report_diagnostics(record.log_ns)
@@ -198,7 +204,7 @@ class BagRun:
             at = self._next_report
             snapshot = take_snapshot(self.processor, DIAGNOSTICS_PERIOD_NS * 1e-9, now_ns=at)
             self.sink.at(at)
-            self._send_diagnostics(serialize_message(diagnostics_message(
+            self._send_diagnostics(diagnostic_array_cdr(diagnostics_message(
                 snapshot, self._node_name, Time(sec=at // 1_000_000_000,
                                                 nanosec=at % 1_000_000_000))))
             self._next_report += DIAGNOSTICS_PERIOD_NS

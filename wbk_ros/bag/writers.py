@@ -11,6 +11,7 @@ batches, so the pipeline and the writer each take a core. Both make the same cal
 
 import multiprocessing
 from pathlib import Path
+import signal
 from typing import Optional
 
 from rosbags.rosbag2 import Writer
@@ -88,6 +89,7 @@ class ProcessWriter:
 
 def _serve(pipe, path: Path, storage_plugin) -> None:
     """Run in the child: make the calls the parent sends, report the close."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     error: Optional[str] = None
     connections = []
     writer = Writer(path, version=Writer.VERSION_LATEST, storage_plugin=storage_plugin)

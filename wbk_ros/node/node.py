@@ -13,7 +13,6 @@ from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import QoSRequestedIncompatibleQoSInfo, SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.qos import QoSPolicyKind
-from rclpy.serialization import serialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
@@ -26,6 +25,7 @@ from wbk_ros.pipeline.config import config_from_values, FIT_PARAMETERS, SPEC
 from wbk_ros.pipeline.diagnostics import diagnostics_message, take_snapshot
 from wbk_ros.pipeline.processor import check_fits, DOES_NOT_FIT, guarded, InputProcessor
 from wbk_ros.pipeline.topic_names import wrench_topic
+from wbk_ros.wire.diagnostic_cdr import diagnostic_array_cdr
 
 DIAGNOSTICS_PERIOD = 1.0
 
@@ -136,7 +136,7 @@ class WbkNode(Node):
     def _publish_diagnostics(self) -> None:
         snapshot = take_snapshot(self.processor, DIAGNOSTICS_PERIOD)
         stamp = self.get_clock().now().to_msg()
-        self._send_diagnostics(serialize_message(
+        self._send_diagnostics(diagnostic_array_cdr(
             diagnostics_message(snapshot, self.get_fully_qualified_name(), stamp)))
 
     def _set_rate_timer(self) -> None:

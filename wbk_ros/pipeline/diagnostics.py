@@ -194,6 +194,9 @@ def _contacts(snapshot: ProcessorSnapshot) -> Status:
 
 def _compute(snapshot: ProcessorSnapshot) -> Status:
     compute = snapshot.compute
+    if not compute.timed:
+        return Status(OK, 'offline: update times not measured',
+                      {'updates': compute.total_count})
     mean, worst = compute.take()
     return Status(OK, f'mean {mean * 1e6:.0f} us per update', {
         'mean [us]': f'{mean * 1e6:.1f}', 'max [us]': f'{worst * 1e6:.1f}',

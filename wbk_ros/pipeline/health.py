@@ -5,6 +5,7 @@
 from collections import Counter
 from dataclasses import dataclass, field
 import math
+import time
 
 MAX_NAMES_REPORTED = 32
 """Unknown joint names remembered; a flood of random names cannot grow memory."""
@@ -45,18 +46,27 @@ class RateMeter:
 
 @dataclass
 class DurationStats:
-    """Mean and max of durations over the current period."""
+    """Mean and max of durations over the current period; counts alone where not `timed`."""
 
+    timed: bool = True
     _sum: float = 0.0
     _count: int = 0
     _max: float = 0.0
     total_count: int = 0
 
-    def add(self, seconds: float) -> None:
-        self._sum += seconds
-        self._count += 1
+    def start(self) -> float:
+        """Return the start of a duration [s] (0 where not timed)."""
+        return time.perf_counter() if self.timed else 0.0
+
+    def add(self, started: float) -> None:
+        """Count a duration begun at `started` (from start())."""
         self.total_count += 1
-        self._max = max(self._max, seconds)
+        if self.timed:
+            seconds = time.perf_counter() - started
+            self._sum += seconds
+            self._count += 1
+            if seconds > self._max:
+                self._max = seconds
 
     def take(self) -> tuple:
         """(mean, max) [s] over the period just ended; starts a new period."""

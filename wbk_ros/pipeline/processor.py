@@ -94,14 +94,21 @@ class InputProcessor:
     the encoder copies into messages and every listener receives.
     """
 
-    def __init__(self, config: Config, sink: Sink, clock_ns: Callable[[], int], log: Log):
+    def __init__(self, config: Config, sink: Sink, clock_ns: Callable[[], int], log: Log,
+                 timed: bool = True):
+        """
+        Start with no model; `clock_ns` replaces zero stamps.
+
+        `timed`: each update's compute time is measured for diagnostics (live); offline it is
+        not, so what a run writes depends on its inputs alone.
+        """
         self.config = config
         self.sink = sink
         self.clock_ns = clock_ns
         """The clock a zero stamp is replaced with (the node's clock; the bag's log time)."""
         self.log = log
         self.health = InputHealth()
-        self.compute = DurationStats()
+        self.compute = DurationStats(timed)
         self.model: Optional[RobotModel] = None
         self.model_problem = 'robot_description'
         """Why nothing is published ('' once model and parameters fit)."""
@@ -394,25 +401,27 @@ class InputProcessor:
 
     def _publish(self, stamp: tuple) -> None:
         """Send the outputs of the held state; the driver has set the sink's time (Sink.at)."""
-        started = time.perf_counter()
+        compute = self.compute
+        started = compute.start()
         state = self.state
         self.last_update_ns = self.receipt_ns
         self.last_result = result = self.estimator.update(state, stamp, self.receipt_ns)
         self.encoder.send(result, self.world_frame, state.base_frame)
         for listener in self.listeners:
             listener.on_update(result)
-        self.compute.add(time.perf_counter() - started)
+        compute.add(started)
 
     def _publish_leg_odometry(self, stamp: tuple) -> None:
         """Send leg odometry alone, from the joints (no base pose or twist known yet)."""
-        started = time.perf_counter()
+        compute = self.compute
+        started = compute.start()
         state = self.state
         self.last_update_ns = self.receipt_ns
         result = self.estimator.update_legs_only(state, stamp, self.receipt_ns)
         self.encoder.send(result, self.world_frame, state.base_frame)
         for listener in self.listeners:
             listener.on_update(result)
-        self.compute.add(time.perf_counter() - started)
+        compute.add(started)
 
     def odometry_age_s(self) -> Optional[float]:
         """Joint-state stamp minus the paired odometry stamp [s]; None when not paired."""
