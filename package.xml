@@ -30,6 +30,8 @@
   <exec_depend>python3-lz4</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
+  <!-- optional, for a batch of bags as Ray tasks (wbk_bag with ray): WBK_BAG_RAY=1 rosdep install -->
+  <exec_depend condition="$WBK_BAG_RAY == 1">python3-ray-pip</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>

@@ -33,6 +33,8 @@ BAG_KEYS = {'python3-rosbags-pip': 'rosbags', 'python3-mcap-pip': 'mcap',
             'python3-zstandard': 'zstandard', 'python3-lz4': 'lz4',
             'python3-matplotlib': 'matplotlib', 'python3-tqdm': 'tqdm'}
 """wbk_bag's rosdep keys and the module each installs."""
+OPTIONAL_KEYS = {'python3-ray-pip': ('ray', '$WBK_BAG_RAY == 1')}
+"""Optional rosdep keys: the module each installs, and the condition that asks for it."""
 SYSTEM_KEYS = ['pinocchio', 'python3-numpy', 'python3-yaml', 'python3-pytest',
                'python3-hypothesis', 'ament_flake8', 'ament_pep257']
 
@@ -78,9 +80,13 @@ def test_package_xml_is_format_3_with_real_keys():
     assert package.get_build_type() == 'ament_python'
     exec_keys = {d.name for d in package.exec_depends}
     assert exec_keys == set(ROS_PACKAGES) | {'pinocchio', 'python3-numpy', 'python3-yaml'} | set(
-        BAG_KEYS)
+        BAG_KEYS) | set(OPTIONAL_KEYS)
     for name in ROS_PACKAGES + list(BAG_KEYS.values()):
         __import__(name)
+    conditions = {d.name: d.condition for d in package.exec_depends}
+    for key, (module, condition) in OPTIONAL_KEYS.items():
+        assert conditions[key] == condition
+        __import__(module)
     assert {d.name for d in package.test_depends} <= set(SYSTEM_KEYS)
     assert {d.name for d in package.build_depends} == {'python3-dev'}, 'headers for the helper'
 

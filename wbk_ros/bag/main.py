@@ -1,12 +1,13 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-wbk_bag: run wbk_node's pipeline over a recorded bag, faster than real time, without ROS.
+wbk_bag: run wbk_node's pipeline over recorded bags, faster than real time, without ROS.
 
 Every joint state produces the bytes the node would publish for it, written at its log time
 under the node's topic names. Exit codes: 0 done; 1 refused before processing (options,
 parameters, model, topics, existing output); 2 the bag is damaged: processed up to the damage,
-and the output written up to there is a valid bag.
+and the output written up to there is a valid bag. Several bags (or a folder of them) are a
+batch: each bag's outputs under OUTDIR/<bag name>/, a fleet summary, the worst exit code.
 """
 
 import argparse
@@ -16,10 +17,10 @@ from pathlib import Path
 import sys
 from typing import Optional
 
-from wbk_ros.bag.records import BagDamage
-from wbk_ros.bag.run import BagRun, Refused
+from wbk_ros.bag import batch
+from wbk_ros.bag.run import EXIT_REFUSED, run_one
 
-EXIT_REFUSED, EXIT_DAMAGED = 1, 2
+EXIT_INTERRUPTED = 130
 
 
 class _Parser(argparse.ArgumentParser):
@@ -43,9 +44,12 @@ def _rate(text: str) -> float:
 
 def parse_args(argv: list) -> argparse.Namespace:
     parser = _Parser(prog='wbk_bag', description=__doc__.split('\n\n')[0].strip())
-    parser.add_argument('input', type=Path, help='rosbag2 directory, or a single .mcap file')
+    parser.add_argument('inputs', type=Path, nargs='+', metavar='INPUT',
+                        help='rosbag2 directory or .mcap file; several, or a folder of bags, '
+                             'make a batch')
     parser.add_argument('-o', '--output', type=Path, required=True,
-                        help='output rosbag2 directory (refused if it exists, see --overwrite)')
+                        help='output rosbag2 directory (refused if it exists, see --overwrite); '
+                             "for a batch, the folder each bag's outputs go under")
     parser.add_argument('--params-file', type=Path, action='append', default=[],
                         help='ROS params file (entries /**, wbk or /<namespace>/wbk)')
     parser.add_argument('-p', dest='assignments', action='append', default=[],
@@ -64,15 +68,32 @@ def parse_args(argv: list) -> argparse.Namespace:
     parser.add_argument('--no-copy-inputs', action='store_true',
                         help='leave the input messages out of the output')
     parser.add_argument('--overwrite', action='store_true', help='replace an existing OUTPUT')
-    parser.add_argument('--report', type=Path, metavar='FILE.png',
-                        help='plot per contact |J_c v|, CoM height and velocity')
-    parser.add_argument('--csv', type=Path, help='write the per-update numbers the plot shows')
-    parser.add_argument('--jobs', type=int, default=min(2, os.cpu_count() or 1),
-                        help='cores to work on: 2 writes the output bag in a process of its own '
-                             '(default: 2 where the machine has them); 1 keeps one core')
+    parser.add_argument('--report', type=Path, nargs='?', const=batch.IN_BAG_FOLDER,
+                        metavar='FILE.png',
+                        help='plot per contact |J_c v|, CoM height and velocity (a batch: '
+                             "no FILE, each in its bag's folder)")
+    parser.add_argument('--csv', type=Path, nargs='?', const=batch.IN_BAG_FOLDER,
+                        help='write the per-update numbers the plot shows (a batch: no FILE)')
+    parser.add_argument('--jobs', type=int, default=None,
+                        help='cores to work on. One bag: 2 reads and writes in processes of '
+                             'their own (default where the machine has 2), 1 keeps one core. '
+                             "A batch: bags at once (default: the machine's cores)")
+    parser.add_argument('--ray', nargs='?', const='', default=None, metavar='ADDRESS',
+                        help='a batch as Ray tasks, one per bag, on the cluster at ADDRESS '
+                             '(none: a local Ray instance of --jobs CPUs)')
+    parser.add_argument('--resume', action='store_true',
+                        help='a batch: skip the bags whose outputs in OUTPUT are complete')
+    parser.set_defaults(tally=False)
     parser.add_argument('--quiet', action='store_true',
                         help='no progress bar, warnings or summary: only a refusal or damage')
-    return parser.parse_args(argv)
+    options = parser.parse_args(argv)
+    if options.jobs is not None and options.jobs < 1:
+        parser.error(f'--jobs must be at least 1, got {options.jobs}')
+    options.batch = batch.is_batch(options.inputs)
+    options.input = options.inputs[0]
+    cores = os.cpu_count() or 1
+    options.jobs = options.jobs or (cores if options.batch else min(2, cores))
+    return options
 
 
 def main(args: Optional[list] = None) -> int:
@@ -85,37 +106,30 @@ def main(args: Optional[list] = None) -> int:
     logger.setLevel(logging.ERROR if options.quiet else logging.WARNING)
     logger.propagate = False
     try:
+        if options.batch:
+            return batch.run_batch(options)
         return _run(options)
+    except KeyboardInterrupt:
+        print('wbk_bag: interrupted; outputs not finished were not written', file=sys.stderr)
+        return EXIT_INTERRUPTED
     finally:
         logger.removeHandler(handler)
 
 
 def _run(options: argparse.Namespace) -> int:
-    try:
-        run = BagRun.prepare(options)
-    except Refused as error:
-        print(f'wbk_bag: {error}', file=sys.stderr)
-        return EXIT_REFUSED
-    except BagDamage as damage:
-        print(f'wbk_bag: {damage}; no output written', file=sys.stderr)
-        return EXIT_DAMAGED
-    try:
-        damage = run.process()
-    except Refused as error:
-        run.abandon()
-        print(f'wbk_bag: {error}', file=sys.stderr)
-        return EXIT_REFUSED
-    except BaseException:
-        run.abandon()
-        raise
-    nothing = run.finish()
-    if damage is not None:
-        print(f'wbk_bag: {damage.said()}', file=sys.stderr)
-        return EXIT_DAMAGED
-    if nothing is not None:
-        print(f'wbk_bag: {nothing}', file=sys.stderr)
-        return EXIT_REFUSED
-    return 0
+    for name in ('ray', 'resume'):
+        if getattr(options, name) not in (None, False):
+            print(f'wbk_bag: --{name} is for a batch (several bags, or a folder of them)',
+                  file=sys.stderr)
+            return EXIT_REFUSED
+    for name in ('report', 'csv'):
+        if getattr(options, name) == batch.IN_BAG_FOLDER:
+            print(f'wbk_bag: --{name} needs a FILE for one bag', file=sys.stderr)
+            return EXIT_REFUSED
+    code, line, _ = run_one(options)
+    if line:
+        print(f'wbk_bag: {line}', file=sys.stderr)
+    return code
 
 
 if __name__ == '__main__':

@@ -39,6 +39,8 @@ INPUT_TYPES = {'joint_states': 'sensor_msgs/msg/JointState', 'odom': 'nav_msgs/m
 WRENCH_TYPE = 'geometry_msgs/msg/WrenchStamped'
 DIAGNOSTICS_PERIOD_NS = 1_000_000_000
 """The node's diagnostics period, in log time."""
+EXIT_REFUSED, EXIT_DAMAGED = 1, 2
+"""Exit codes: refused before processing; the bag is damaged (output valid up to there)."""
 
 
 class Refused(Exception):
@@ -68,7 +70,7 @@ class BagRun:
         self.record = (report.RunRecord(config.contact_frames, config.slip_threshold,
                                         config.contact_model.rows, options.csv,
                                         config.odom_timeout)
-                       if options.report or options.csv else None)
+                       if options.report or options.csv or options.tally else None)
         self.events = RunEvents(self.record, config.contact_model.rows)
         self.processor.add_listener(self.events)
         self._send_diagnostics = self.sink.add(outputs.DIAGNOSTICS)
@@ -83,6 +85,8 @@ class BagRun:
         self._node_name = f'{options.namespace.rstrip("/")}/wbk'
         self._next_report: Optional[int] = None
         """Log time of the next /diagnostics report."""
+        self.first_ns: Optional[int] = None
+        """Log time of the first record read."""
 
     @classmethod
     def prepare(cls, options: argparse.Namespace) -> 'BagRun':
@@ -199,6 +203,7 @@ class BagRun:
     def _report_diagnostics(self, log_ns: int) -> None:
         """Write the node's /diagnostics report every second of log time from the first record."""
         if self._next_report is None:
+            self.first_ns = log_ns
             self._next_report = log_ns + DIAGNOSTICS_PERIOD_NS
         while log_ns >= self._next_report:
             at = self._next_report
@@ -391,3 +396,27 @@ def _model(config: Config, topics: dict, available: dict) -> Optional[RobotModel
         raise Refused(f'no URDF: give --urdf, -p urdf_path:=FILE or -p robot_description:=XML, '
                       f'or record {topics["robot_description"]} in the bag')
     return None
+
+
+def run_one(options: argparse.Namespace) -> tuple:
+    """Run one bag; return (exit code, the line that says why it is not 0, or '', the run)."""
+    try:
+        run = BagRun.prepare(options)
+    except Refused as error:
+        return EXIT_REFUSED, str(error), None
+    except BagDamage as damage:
+        return EXIT_DAMAGED, f'{damage}; no output written', None
+    try:
+        damage = run.process()
+    except Refused as error:
+        run.abandon()
+        return EXIT_REFUSED, str(error), run
+    except BaseException:
+        run.abandon()
+        raise
+    nothing = run.finish()
+    if damage is not None:
+        return EXIT_DAMAGED, damage.said(), run
+    if nothing is not None:
+        return EXIT_REFUSED, nothing, run
+    return 0, '', run
