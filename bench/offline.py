@@ -40,10 +40,17 @@ def timed(command: list) -> float:
     return time.perf_counter() - started
 
 
+def timed_any(command: list) -> float:
+    """Run a process that may exit non-zero (a batch's worst bag); return its wall time [s]."""
+    started = time.perf_counter()
+    subprocess.run(command, stdout=subprocess.DEVNULL)
+    return time.perf_counter() - started
+
+
 def peak_rss_mb(command: list) -> float:
     """Peak RSS [MB] of one run of `command`, measured by a parent of its own."""
     probe = [sys.executable, '-c', (
-        'import resource, subprocess, sys; subprocess.run(sys.argv[1:], check=True, '
+        'import resource, subprocess, sys; subprocess.run(sys.argv[1:], '
         'stdout=subprocess.DEVNULL); '
         'print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024)'), *command]
     return float(subprocess.run(probe, check=True, capture_output=True, text=True).stdout)
