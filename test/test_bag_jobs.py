@@ -3,9 +3,12 @@
 """wbk_bag on two cores (read ahead and written in processes of their own): the one-core bytes."""
 import sqlite3
 
+from mcap.reader import make_reader
 import pytest
 from support.bag_files import read_bag
 from test_bag import run, talos_bag
+from wbk_ros.bag import writers
+from wbk_ros.bag.run import STORAGES
 
 
 def files(output) -> dict:
@@ -43,3 +46,22 @@ def test_a_damaged_bag_stops_at_the_same_message_on_two_jobs(tmp_path, capsys):
     assert lines[0] == lines[1] and 'not whole CDR' in lines[0]
     assert read_bag(tmp_path / 'out_1') == read_bag(tmp_path / 'out_2')
     assert len(read_bag(tmp_path / 'out_2')['/wbk/link_poses']) == 60
+
+
+def test_the_writer_process_writes_every_message_in_order_through_small_slabs(
+        tmp_path, monkeypatch):
+    monkeypatch.setattr(writers, 'SLAB_BYTES', 4096)
+    held = [(1000 + i, bytes([i % 251]) * (i * 37 % 9000 + 1)) for i in range(300)]
+    written = {}
+    for kind in (writers.LocalWriter, writers.ProcessWriter):
+        out = tmp_path / kind.__name__
+        writer = kind(out, STORAGES['mcap'])
+        connection = writer.add_connection('/blob', 'std_msgs/msg/String')
+        for start in range(0, len(held), 70):
+            writer.write_all([(connection, log_ns, data)
+                              for log_ns, data in held[start:start + 70]])
+        writer.close()
+        with open(next(out.glob('*.mcap')), 'rb') as stream:
+            written[kind] = [(m.log_time, m.data) for _, _, m in
+                             make_reader(stream).iter_messages(log_time_order=False)]
+    assert written[writers.ProcessWriter] == written[writers.LocalWriter] == held
