@@ -16,6 +16,7 @@ from multiprocessing import shared_memory
 from pathlib import Path
 import shutil
 import signal
+
 from rosbags.rosbag2 import Writer
 from rosbags.typesys import TypesysError
 
