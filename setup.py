@@ -23,7 +23,7 @@ setup(
         ('share/' + PACKAGE + '/config', glob('config/*')),
     ],
     ext_modules=[Extension(PACKAGE + f'.core.{name}', [f'wbk_ros/core/{name}.c'],
-                           extra_compile_args=['-O2'])
+                           depends=['wbk_ros/core/_buffers.h'], extra_compile_args=['-O2'])
                  for name in ('_merge', '_placements', '_stance')],
     install_requires=['setuptools'],
     zip_safe=False,

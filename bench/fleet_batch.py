@@ -7,9 +7,6 @@ Each figure is a whole `wbk_bag` process over the batch (Ray's start-up included
 is the largest process of the batch, for bags of 10 s and of 1 s.
 """
 
-import argparse
-import json
-import os
 from pathlib import Path
 import shutil
 import sys
@@ -66,14 +63,7 @@ def print_result(result: dict) -> None:
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
-    parser.add_argument('--seconds', type=float, default=10.0)
-    options = parser.parse_args()
-    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
-    result = run(options.seconds)
-    print_result(result)
-    print(json.dumps(result))
-    return 0
+    return offline.stage_main(__doc__.splitlines()[1], run, print_result, 10.0)
 
 
 if __name__ == '__main__':

@@ -105,15 +105,20 @@ def print_result(result: dict) -> None:
           f'bag a tenth as long: growth {result["peak_growth_mb"]:.0f} MB for 10x the length')
 
 
-def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
-    parser.add_argument('--seconds', type=float, default=60.0)
+def stage_main(description: str, run_stage, print_stage, seconds: float) -> int:
+    """Run a stage alone from the command line (`--seconds` of bag); print it and its JSON."""
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument('--seconds', type=float, default=seconds)
     options = parser.parse_args()
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
-    result = run(options.seconds)
-    print_result(result)
+    result = run_stage(options.seconds)
+    print_stage(result)
     print(json.dumps(result))
     return 0
+
+
+def main() -> int:
+    return stage_main(__doc__.splitlines()[1], run, print_result, 60.0)
 
 
 if __name__ == '__main__':

@@ -10,8 +10,7 @@
  * messages, those calls cost more than the kinematics.
  */
 
-#define PY_SSIZE_T_CLEAN
-#include <Python.h>
+#include "_buffers.h"
 #include <math.h>
 
 #define STACK_VALUES 256
@@ -41,23 +40,6 @@ static int within(const double *values, Py_ssize_t count, double limit)
         }
     }
     return 1;
-}
-
-/* A C-contiguous buffer of `itemsize` items, writable if asked; -1 with an error otherwise. */
-static int get_buffer(PyObject *object, Py_buffer *view, Py_ssize_t itemsize, int writable,
-                      const char *what)
-{
-    if (PyObject_GetBuffer(object, view, PyBUF_C_CONTIGUOUS | (writable ? PyBUF_WRITABLE : 0))
-        < 0) {
-        return -1;
-    }
-    if (view->itemsize != itemsize) {
-        PyErr_Format(PyExc_TypeError, "%s: items of %zd bytes, %zd needed", what,
-                     view->itemsize, itemsize);
-        PyBuffer_Release(view);
-        return -1;
-    }
-    return 0;
 }
 
 /* The index maps of one name list: message position -> q or v index, pairwise. */

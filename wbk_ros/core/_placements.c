@@ -8,8 +8,7 @@
  * loop does in one call what would otherwise take a dozen numpy calls per update.
  */
 
-#define PY_SSIZE_T_CLEAN
-#include <Python.h>
+#include "_buffers.h"
 #include <math.h>
 
 #define PLACEMENT_DOUBLES 12 /* rotation (3 x 3, column-major), then translation */
@@ -56,23 +55,6 @@ static void rotation_to_quaternion(const double *r, double *q)
     q[1] = s * y;
     q[2] = s * z;
     q[3] = s * w;
-}
-
-/* Get a C-contiguous buffer of `itemsize` items, writable if asked; set an error otherwise. */
-static int get_buffer(PyObject *object, Py_buffer *view, Py_ssize_t itemsize, int writable,
-                      const char *what)
-{
-    int flags = PyBUF_C_CONTIGUOUS | (writable ? PyBUF_WRITABLE : 0);
-    if (PyObject_GetBuffer(object, view, flags) < 0) {
-        return -1;
-    }
-    if (view->itemsize != itemsize) {
-        PyErr_Format(PyExc_TypeError, "%s: items of %zd bytes, %zd needed", what,
-                     view->itemsize, itemsize);
-        PyBuffer_Release(view);
-        return -1;
-    }
-    return 0;
 }
 
 /* Check the sizes and ids, then convert every selected placement. */
