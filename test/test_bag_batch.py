@@ -130,3 +130,29 @@ def test_ray_runs_the_batch_as_local_tasks(singles, tmp_path):
     assert run(folder, '-o', out, '-p', CONTACTS, '--jobs', '2', '--ray', '--report',
                '--csv') == 2
     check_batch(root, out, codes)
+
+
+def test_an_outdir_inside_the_folder_of_bags_is_not_taken_for_bags(tmp_path):
+    folder = fleet(tmp_path)
+    shutil.rmtree(folder / 'cut_sqlite')
+    shutil.rmtree(folder / 'no_urdf')
+    assert run(folder, '-o', folder / 'out', '-p', CONTACTS, '--jobs', '1') == 0
+    assert run(folder, '-o', folder / 'out', '-p', CONTACTS, '--jobs', '1', '--resume') == 0
+    with open(folder / 'out' / 'summary.csv') as stream:
+        assert [row['bag'] for row in csv.DictReader(stream)] == ['walk_mcap', 'walk_sqlite']
+
+
+def test_batch_options_in_a_single_run_and_ray_missing_are_said_in_one_line(
+        tmp_path, capsys, monkeypatch):
+    folder = fleet(tmp_path)
+    bag = folder / 'walk_mcap'
+    for extra, said in ((('--report',), '--report needs a FILE'),
+                        (('--resume',), '--resume is for a batch'),
+                        (('--ray',), '--ray is for a batch')):
+        assert run(bag, '-o', tmp_path / 'single', *extra) == 1
+        err = capsys.readouterr().err.strip()
+        assert len(err.splitlines()) == 1 and said in err, err
+    monkeypatch.setitem(__import__('sys').modules, 'ray', None)
+    assert run(folder, '-o', tmp_path / 'out', '-p', CONTACTS, '--ray') == 1
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and 'pip install -r requirements-ray.txt' in err, err
