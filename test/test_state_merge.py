@@ -3,6 +3,7 @@
 """The compiled merge of inputs into q and v (`_merge.c`) against numpy doing the same."""
 
 import math
+import struct
 
 import numpy as np
 import pytest
@@ -31,6 +32,12 @@ def apply(state: RobotState, compiled: bool, method: str, *args):
         state_module._merge = helper
 
 
+def unaligned_view(values) -> memoryview:
+    """Return float64 values as a reader gives them: a view of message bytes, 4 bytes in."""
+    data = bytes(4) + struct.pack(f'<{len(values)}d', *values)
+    return memoryview(data)[4:].cast('d') if len(values) else ()
+
+
 def random_messages(names: tuple, rng, count: int) -> list:
     """Partial, reordered name lists; velocities sometimes absent; some values refused."""
     messages = []
@@ -42,9 +49,8 @@ def random_messages(names: tuple, rng, count: int) -> list:
             positions[rng.integers(len(chosen))] = (math.nan, math.inf, 2e12)[i % 3]
         if i % 11 == 5 and len(velocities):
             velocities[rng.integers(len(chosen))] = -math.inf
-        as_array = i % 2 == 0
-        messages.append((tuple(chosen), positions if as_array else tuple(positions.tolist()),
-                         velocities if as_array else tuple(velocities.tolist())))
+        kind = (np.asarray, lambda a: tuple(a.tolist()), unaligned_view)[i % 3]
+        messages.append((tuple(chosen), kind(positions), kind(velocities)))
     return messages
 
 
@@ -95,8 +101,11 @@ def test_odometry_merges_alike_compiled_and_in_numpy(base_frame):
         twist = rng.uniform(-1, 1, 6).tolist()
         if i % 9 == 4:
             twist[2] = math.nan
-        args = (pose, quaternion.tolist(), twist[:3], twist[3:])
-        errors = [apply(state, flag, 'set_base', *args)
+        if i % 2:
+            method, args = 'set_base', (pose, quaternion.tolist(), twist[:3], twist[3:])
+        else:
+            method, args = 'set_base_values', (unaligned_view([*pose, *quaternion, *twist]),)
+        errors = [apply(state, flag, method, *args)
                   for state, flag in ((compiled, True), (numpy_state, False))]
         assert errors[0] == errors[1]
         np.testing.assert_allclose(compiled.q, numpy_state.q, rtol=0, atol=1e-15)

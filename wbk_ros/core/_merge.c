@@ -12,6 +12,7 @@
 
 #include "_buffers.h"
 #include <math.h>
+#include <string.h>
 
 #define STACK_VALUES 256
 
@@ -30,6 +31,57 @@ static int read_numbers(PyObject *sequence, double *out, Py_ssize_t count)
         }
     }
     return 0;
+}
+
+/* A message's array of numbers: a float64 buffer (a memoryview of the message's bytes, read
+ * with memcpy: CDR leaves doubles unaligned in memory), or any sequence of numbers. */
+typedef struct {
+    PyObject *sequence;
+    Py_buffer view;
+    int is_view;
+    Py_ssize_t count;
+} Numbers;
+
+static int take_numbers(PyObject *object, Numbers *numbers, const char *what)
+{
+    numbers->sequence = NULL;
+    numbers->is_view = 0;
+    if (PyMemoryView_Check(object)) {
+        if (PyObject_GetBuffer(object, &numbers->view, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) {
+            return -1;
+        }
+        if (numbers->view.itemsize != 8 || numbers->view.format == NULL
+            || strcmp(numbers->view.format, "d") != 0) {
+            PyErr_Format(PyExc_TypeError, "%s: a memoryview of float64 ('d') needed", what);
+            PyBuffer_Release(&numbers->view);
+            return -1;
+        }
+        numbers->is_view = 1;
+        numbers->count = numbers->view.len / 8;
+        return 0;
+    }
+    if ((numbers->sequence = PySequence_Fast(object, what)) == NULL) {
+        return -1;
+    }
+    numbers->count = PySequence_Fast_GET_SIZE(numbers->sequence);
+    return 0;
+}
+
+static int copy_numbers(const Numbers *numbers, double *out)
+{
+    if (numbers->is_view) {
+        memcpy(out, numbers->view.buf, (size_t)numbers->count * sizeof(double));
+        return 0;
+    }
+    return read_numbers(numbers->sequence, out, numbers->count);
+}
+
+static void release_numbers(Numbers *numbers)
+{
+    if (numbers->is_view) {
+        PyBuffer_Release(&numbers->view);
+    }
+    Py_XDECREF(numbers->sequence);
 }
 
 static int within(const double *values, Py_ssize_t count, double limit)
@@ -117,11 +169,11 @@ static void scatter_angles(const Py_buffer *from_view, const Py_buffer *to_view,
 }
 
 /* Check both arrays of numbers, then scatter them; the status, or -1 with an error set. */
-static int merge(PyObject *positions, PyObject *velocities, const Maps *maps, Py_buffer *q,
-                 Py_buffer *v, double limit)
+static int merge(const Numbers *positions, const Numbers *velocities, const Maps *maps,
+                 Py_buffer *q, Py_buffer *v, double limit)
 {
-    const Py_ssize_t n_positions = PySequence_Fast_GET_SIZE(positions);
-    const Py_ssize_t n_velocities = PySequence_Fast_GET_SIZE(velocities);
+    const Py_ssize_t n_positions = positions->count;
+    const Py_ssize_t n_velocities = velocities->count;
     const Py_ssize_t nq = q->len / (Py_ssize_t)sizeof(double);
     const Py_ssize_t nv = v->len / (Py_ssize_t)sizeof(double);
     double stack[2 * STACK_VALUES];
@@ -140,8 +192,8 @@ static int merge(PyObject *positions, PyObject *velocities, const Maps *maps, Py
         return -1;
     }
     double *position_values = values, *velocity_values = values + n_positions;
-    if (read_numbers(positions, position_values, n_positions) < 0
-        || read_numbers(velocities, velocity_values, n_velocities) < 0) {
+    if (copy_numbers(positions, position_values) < 0
+        || copy_numbers(velocities, velocity_values) < 0) {
         status = -1;
     } else if (!within(values, n_positions + n_velocities, limit)) {
         status = REFUSED_VALUES;
@@ -164,7 +216,7 @@ static PyObject *joints(PyObject *module, PyObject *const *args, Py_ssize_t narg
 {
     Py_buffer q, v;
     Maps maps;
-    PyObject *positions, *velocities;
+    Numbers positions, velocities;
     int status = -1;
 
     (void)module;
@@ -178,25 +230,25 @@ static PyObject *joints(PyObject *module, PyObject *const *args, Py_ssize_t narg
     if (limit == -1.0 && PyErr_Occurred()) {
         return NULL;
     }
-    if ((positions = PySequence_Fast(args[0], "positions: a sequence")) == NULL) {
+    if (take_numbers(args[0], &positions, "positions: a sequence") < 0) {
         return NULL;
     }
-    if ((velocities = PySequence_Fast(args[1], "velocities: a sequence")) == NULL) {
-        Py_DECREF(positions);
+    if (take_numbers(args[1], &velocities, "velocities: a sequence") < 0) {
+        release_numbers(&positions);
         return NULL;
     }
     if (take_maps(args + 2, &maps) == 0) {
         if (get_buffer(args[8], &q, sizeof(double), 1, "q") == 0) {
             if (get_buffer(args[9], &v, sizeof(double), 1, "v") == 0) {
-                status = merge(positions, velocities, &maps, &q, &v, limit);
+                status = merge(&positions, &velocities, &maps, &q, &v, limit);
                 PyBuffer_Release(&v);
             }
             PyBuffer_Release(&q);
         }
         release_maps(&maps);
     }
-    Py_DECREF(velocities);
-    Py_DECREF(positions);
+    release_numbers(&velocities);
+    release_numbers(&positions);
     return status < 0 ? NULL : PyLong_FromLong(status);
 }
 
@@ -229,45 +281,40 @@ static int merge_root(const double *values, double *q, double *v, double limit,
 
 static PyObject *root(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
 {
-    static const Py_ssize_t sizes[] = {3, 4, 3, 3};
     double values[13], limit, zero_norm, tolerance;
     Py_buffer q, v;
-    int status, at = 0;
+    Numbers numbers;
+    int status;
 
     (void)module;
-    if (nargs != 9) {
+    if (nargs != 6) {
         PyErr_SetString(PyExc_TypeError,
-                        "root(position, orientation, linear, angular, q, v, limit, zero_norm, "
-                        "tolerance) takes 9 arguments");
+                        "root(values, q, v, limit, zero_norm, tolerance) takes 6 arguments");
         return NULL;
     }
-    for (int part = 0; part < 4; ++part) {
-        PyObject *sequence = PySequence_Fast(args[part], "a sequence of numbers");
-        if (sequence == NULL) {
-            return NULL;
-        }
-        if (PySequence_Fast_GET_SIZE(sequence) != sizes[part]) {
-            Py_DECREF(sequence);
-            PyErr_SetString(PyExc_ValueError, "base pose needs 3 + 4 values and twist 3 + 3");
-            return NULL;
-        }
-        status = read_numbers(sequence, values + at, sizes[part]);
-        Py_DECREF(sequence);
-        if (status < 0) {
-            return NULL;
-        }
-        at += (int)sizes[part];
+    if (take_numbers(args[0], &numbers, "values: a sequence of numbers") < 0) {
+        return NULL;
     }
-    limit = PyFloat_AsDouble(args[6]);
-    zero_norm = PyFloat_AsDouble(args[7]);
-    tolerance = PyFloat_AsDouble(args[8]);
+    if (numbers.count != 13) {
+        release_numbers(&numbers);
+        PyErr_SetString(PyExc_ValueError, "base pose needs 3 + 4 values and twist 3 + 3");
+        return NULL;
+    }
+    status = copy_numbers(&numbers, values);
+    release_numbers(&numbers);
+    if (status < 0) {
+        return NULL;
+    }
+    limit = PyFloat_AsDouble(args[3]);
+    zero_norm = PyFloat_AsDouble(args[4]);
+    tolerance = PyFloat_AsDouble(args[5]);
     if (PyErr_Occurred()) {
         return NULL;
     }
-    if (get_buffer(args[4], &q, sizeof(double), 1, "q") < 0) {
+    if (get_buffer(args[1], &q, sizeof(double), 1, "q") < 0) {
         return NULL;
     }
-    if (get_buffer(args[5], &v, sizeof(double), 1, "v") < 0) {
+    if (get_buffer(args[2], &v, sizeof(double), 1, "v") < 0) {
         PyBuffer_Release(&q);
         return NULL;
     }
@@ -287,11 +334,14 @@ static PyMethodDef methods[] = {
      "joints(positions, velocities, scalar_from, scalar_to, cos_from, cos_to, v_from, v_to, q, "
      "v, limit) -> status\n\n"
      "Write q[scalar_to] = positions[scalar_from], q[cos_to], q[cos_to + 1] = cos, sin of\n"
-     "positions[cos_from] and v[v_to] = velocities[v_from] (either sequence may be empty: absent)\n"
+     "positions[cos_from] and v[v_to] = velocities[v_from] (sequences or float64 memoryviews;\n"
+     "either may be empty: absent)\n"
      "if every value is finite with |value| <= limit: 0; else write nothing and return 1."},
     {"root", (PyCFunction)(void (*)(void))root, METH_FASTCALL,
-     "root(position, orientation, linear, angular, q, v, limit, zero_norm, tolerance) -> status\n\n"
-     "Write q[0:7] (quaternion normalized) and v[0:6]: 0; or write nothing and return 1 (a value\n"
+     "root(values, q, v, limit, zero_norm, tolerance) -> status\n\n"
+     "From 13 values (position, quaternion, linear, angular; a sequence or a float64\n"
+     "memoryview) write q[0:7] (quaternion normalized) and v[0:6]: 0; or write nothing and\n"
+     "return 1 (a value\n"
      "not finite or beyond limit), 2 (quaternion norm below zero_norm), 3 (norm off 1 by\n"
      "tolerance or more)."},
     {NULL, NULL, 0, NULL},

@@ -170,14 +170,20 @@ class RobotState:
         expressed in `base_frame`, as nav_msgs/Odometry carries them; `twist_covariance` its
         row-major 6 x 6 covariance, where given (kept in the root frame, `twist_covariance`).
         """
-        if not self.model.floating_base:
-            raise ConfigError(f'model "{self.model.name}" has a fixed base; it takes no odometry')
         if (len(position), len(orientation), len(linear), len(angular)) != (3, 4, 3, 3):
             raise LengthMismatchError('base pose needs 3 + 4 values and twist 3 + 3')
+        self.set_base_values((*position, *orientation, *linear, *angular), twist_covariance)
+
+    def set_base_values(self, values: Sequence[float],
+                        twist_covariance: Sequence[float] = ()) -> None:
+        """Do set_base from the 13 values (position, orientation, linear, angular) in a row."""
+        if not self.model.floating_base:
+            raise ConfigError(f'model "{self.model.name}" has a fixed base; it takes no odometry')
+        if len(values) != 13:
+            raise LengthMismatchError('base pose needs 3 + 4 values and twist 3 + 3')
         if not (self._base_is_root and _merge is not None and not _merge.root(
-                position, orientation, linear, angular, self.q, self.v, MAX_MAGNITUDE, ZERO_NORM,
-                QUATERNION_NORM_TOLERANCE)):
-            self._set_base_values((*position, *orientation, *linear, *angular))
+                values, self.q, self.v, MAX_MAGNITUDE, ZERO_NORM, QUATERNION_NORM_TOLERANCE)):
+            self._set_base_values(tuple(values))
         if len(twist_covariance) == 36:
             covariance = np.array(twist_covariance).reshape(6, 6)
             if not self._base_is_root:

@@ -246,8 +246,7 @@ class InputProcessor:
                 self._reject('wrong_child_frame', f'odometry child_frame_id '
                              f'"{msg.child_frame_id}" is not the base frame "{state.base_frame}"')
                 return
-            state.set_base(msg.position, msg.orientation, msg.linear, msg.angular,
-                           msg.twist_covariance)
+            state.set_base_values(msg.values, msg.twist_covariance)
         except StateError as error:
             self._reject(error.reason, f'odometry refused: {error}')
             return

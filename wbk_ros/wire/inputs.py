@@ -12,7 +12,7 @@ the same frames as the last one has its pose and twist where that one had them.
 """
 
 import struct
-from typing import NamedTuple, Optional
+from typing import NamedTuple, Optional, Sequence
 
 import numpy as np
 
@@ -45,8 +45,9 @@ class JointMessage(NamedTuple):
     sec: int
     nanosec: int
     names: tuple
-    positions: tuple
-    velocities: tuple
+    positions: Sequence[float]
+    """A float64 memoryview of the message's bytes where its layout repeats, else a tuple."""
+    velocities: Sequence[float]
     efforts: tuple
     """Read only by a reader made `with_efforts`; () otherwise."""
 
@@ -58,12 +59,30 @@ class OdometryMessage(NamedTuple):
     nanosec: int
     frame_id: str
     child_frame_id: str
-    position: tuple
-    orientation: tuple
-    linear: tuple
-    angular: tuple
+    values: tuple
+    """Pose then twist: x y z, qx qy qz qw, linear, angular (13 values)."""
     twist_covariance: tuple = ()
     """Row-major 6 x 6, read only by a reader made `with_twist_covariance`; () otherwise."""
+
+    @property
+    def position(self) -> tuple:
+        """Return the base position [m]."""
+        return self.values[:3]
+
+    @property
+    def orientation(self) -> tuple:
+        """Return the base orientation as a unit quaternion [qx, qy, qz, qw]."""
+        return self.values[3:7]
+
+    @property
+    def linear(self) -> tuple:
+        """Return the linear velocity [m/s] in child_frame_id."""
+        return self.values[7:10]
+
+    @property
+    def angular(self) -> tuple:
+        """Return the angular velocity [rad/s] in child_frame_id."""
+        return self.values[10:]
 
 
 class WrenchMessage(NamedTuple):
@@ -147,9 +166,10 @@ class JointStateReader:
         layout = self._layout
         if (layout is not None and layout.matches(data)
                 and self._names_match(data, layout.names_at)):
+            view = memoryview(data)
             return JointMessage(sec, nanosec, self._names,
-                                layout.position_values.unpack_from(data, layout.positions_at),
-                                layout.velocity_values.unpack_from(data, layout.velocities_at),
+                                _doubles_at(view, layout.positions_at, layout.n_positions),
+                                _doubles_at(view, layout.velocities_at, layout.n_velocities),
                                 layout.effort_values.unpack_from(data, layout.efforts_at)
                                 if self.with_efforts else ())
         reader = CdrReader(data, FRAME_ID)
@@ -181,9 +201,9 @@ class JointStateReader:
         size = len(self._mask)
         if self._known is None or start + size > len(data):
             return False
-        raw = data[start:start + size]
-        if raw == self._raw:
+        if data.startswith(self._raw, start):
             return True
+        raw = data[start:start + size]
         window = np.frombuffer(data, dtype=np.uint8, count=size, offset=start)
         np.bitwise_and(window, self._mask, out=self._scratch)
         if self._scratch.tobytes() != self._known:
@@ -207,6 +227,11 @@ class JointStateReader:
         self._scratch = np.empty_like(self._mask)
         self._names = tuple(names)
         return self._names
+
+
+def _doubles_at(view: memoryview, start: int, count: int) -> Sequence[float]:
+    """Return `count` float64 values at byte `start` of a message, viewed, not copied."""
+    return view[start:start + 8 * count].cast('d') if count else ()
 
 
 class _OdometryLayout(NamedTuple):
@@ -266,8 +291,7 @@ class OdometryReader:
         sec, nanosec = STAMP.unpack_from(data, STAMP_OFFSET)
         covariance = (TWIST_COVARIANCE.unpack_from(data, layout.values_at + POSE_AND_TWIST.size)
                       if self.with_twist_covariance else ())
-        return OdometryMessage(sec, nanosec, *layout.names, values[:3], values[3:7],
-                               values[7:10], values[10:], covariance)
+        return OdometryMessage(sec, nanosec, *layout.names, values, covariance)
 
 
 class WrenchReader:
