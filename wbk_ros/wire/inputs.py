@@ -112,8 +112,6 @@ class _Layout(NamedTuple):
     positions_at: int
     velocities_at: int
     """Where the float64 values start."""
-    position_values: struct.Struct
-    velocity_values: struct.Struct
     efforts_at: int
     """Where the effort values start: the rest of the message (its size fixes their count)."""
     effort_values: struct.Struct
@@ -125,9 +123,8 @@ class _Layout(NamedTuple):
         """Build the layout, working out where each array's values start."""
         return cls(size, names_at, positions_count_at, n_positions, velocities_count_at,
                    n_velocities, doubles_offset(positions_count_at, n_positions),
-                   doubles_offset(velocities_count_at, n_velocities), doubles(n_positions),
-                   doubles(n_velocities), doubles_offset(efforts_count_at, n_efforts),
-                   doubles(n_efforts))
+                   doubles_offset(velocities_count_at, n_velocities),
+                   doubles_offset(efforts_count_at, n_efforts), doubles(n_efforts))
 
     def matches(self, data: bytes) -> bool:
         """Tell whether `data`, of a name list checked apart, has its parts where these are."""
