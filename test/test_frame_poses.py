@@ -1,16 +1,18 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The compiled pose conversion against Eigen's quaternions, and the mapped placement memory."""
+"""The compiled poses and CoM against Eigen and Pinocchio, and the mapped joint memory."""
 from hypothesis import given, settings, strategies as st
 import numpy as np
 import pinocchio as pin
 import pytest
 from support.kinematics_reference import random_state
-from wbk_ros.core import frame_poses
+from wbk_ros.core import center_of_mass, frame_poses
+from wbk_ros.core.center_of_mass import CenterOfMassReader
 from wbk_ros.core.frame_poses import FramePoseReader
 
+IDENTITY = np.concatenate((np.eye(3).ravel(), np.zeros(3)))
 compiled = pytest.mark.skipif(
-    frame_poses.to_poses is None,
+    frame_poses.compose_poses is None,
     reason='the compiled helper is not built in this source tree (test_toolchain checks it is)')
 
 
@@ -19,7 +21,8 @@ def quaternions_of(rotations: list) -> np.ndarray:
     for row, rotation in enumerate(rotations):
         table[row, :9] = rotation.ravel(order='F')
     out = np.empty((len(rotations), 7))
-    frame_poses.to_poses(table, np.arange(len(rotations), dtype=np.intp), out)
+    frame_poses.compose_poses(table, np.arange(len(rotations), dtype=np.intp),
+                              np.tile(IDENTITY, (len(rotations), 1)), out)
     return out[:, 3:]
 
 
@@ -60,34 +63,65 @@ def test_random_rotations_are_unit_and_rebuild_the_matrix(rotation_vectors):
 
 def talos_placements(talos):
     data = talos.pin_model.createData()
-    q, _ = random_state(talos, np.random.default_rng(3))
-    pin.framesForwardKinematics(talos.pin_model, data, q)
+    q, v = random_state(talos, np.random.default_rng(3))
+    pin.forwardKinematics(talos.pin_model, data, q, v)
     return data, [talos.frame_id(name) for name in talos.link_names]
 
 
 @compiled
-def test_placements_are_read_from_pinocchio_memory(talos):
+def test_joint_placements_and_velocities_are_read_from_pinocchio_memory(talos):
     data, ids = talos_placements(talos)
-    table = frame_poses.placement_table(data)
-    assert table is not None and not table.flags.writeable
-    for i in range(talos.pin_model.nframes):
-        assert table[i, :9] == pytest.approx(data.oMf[i].rotation.ravel(order='F'), abs=0)
-        assert table[i, 9:] == pytest.approx(data.oMf[i].translation, abs=0)
-    reader = FramePoseReader(data, ids)
-    assert reader.compiled
+    table, motions = frame_poses.placement_table(data.oMi), frame_poses.motion_table(data.v)
+    assert not table.flags.writeable and not motions.flags.writeable
+    for i in range(talos.pin_model.njoints):
+        assert table[i, :9] == pytest.approx(data.oMi[i].rotation.ravel(order='F'), abs=0)
+        assert table[i, 9:] == pytest.approx(data.oMi[i].translation, abs=0)
+        assert motions[i] == pytest.approx(data.v[i].vector, abs=0)
+    reader = FramePoseReader(talos.pin_model, data, ids)
+    assert reader.compiled and CenterOfMassReader(talos.pin_model, data).compiled
     before = reader.read().copy()
-    pin.framesForwardKinematics(talos.pin_model, data, pin.neutral(talos.pin_model))
+    pin.forwardKinematics(talos.pin_model, data, pin.neutral(talos.pin_model))
     assert not np.allclose(reader.read(), before), 'the view follows new placements'
 
 
+def test_items_not_back_to_back_in_memory_are_not_aliased():
+    apart = [pin.Motion.Random(), np.zeros(64), pin.Motion.Random()]
+    assert frame_poses.motion_table(apart[::2]) is None
+    assert frame_poses.placement_table([pin.SE3.Random(), pin.SE3.Random()]) is None
+
+
 @compiled
-@pytest.mark.parametrize('missing', ['placement_table', 'to_poses'])
+def test_poses_are_the_frames_placements_pinocchio_computes(talos):
+    data, ids = talos_placements(talos)
+    pin.updateFramePlacements(talos.pin_model, data)
+    poses = FramePoseReader(talos.pin_model, data, ids).read()
+    for pose, frame_id in zip(poses, ids):
+        expected = data.oMf[frame_id]
+        assert pose[:3] == pytest.approx(expected.translation, abs=1e-15 * 8)
+        assert pose[3:] == pytest.approx(eigen_quaternion(expected.rotation), abs=1e-15 * 8)
+
+
+@compiled
+def test_com_and_its_velocity_are_pinocchios(talos):
+    data, _ = talos_placements(talos)
+    out = np.empty((2, 3))
+    CenterOfMassReader(talos.pin_model, data).read(True, out)
+    reference = talos.pin_model.createData()
+    q, v = random_state(talos, np.random.default_rng(3))
+    expected = pin.centerOfMass(talos.pin_model, reference, q, v)
+    np.testing.assert_allclose(out, [expected, reference.vcom[0]], rtol=0, atol=1e-14)
+    CenterOfMassReader(talos.pin_model, data).read(False, out)
+    np.testing.assert_allclose(out, [expected, np.zeros(3)], rtol=0, atol=1e-14)
+
+
+@compiled
+@pytest.mark.parametrize('missing', ['placement_table', 'compose_poses'])
 def test_without_the_compiled_path_pinocchio_gives_the_same_poses(talos, monkeypatch, missing):
     data, ids = talos_placements(talos)
-    compiled = FramePoseReader(data, ids).read().copy()
+    compiled = FramePoseReader(talos.pin_model, data, ids).read().copy()
     monkeypatch.setattr(frame_poses, missing, (lambda data: None) if missing == 'placement_table'
                         else None)
-    plain = FramePoseReader(data, ids)
+    plain = FramePoseReader(talos.pin_model, data, ids)
     assert not plain.compiled
     out = np.empty_like(compiled)
     assert plain.read(out) is out
@@ -96,13 +130,39 @@ def test_without_the_compiled_path_pinocchio_gives_the_same_poses(talos, monkeyp
 
 
 @compiled
-def test_translations_land_in_the_rows_the_ids_ask_for():
+@pytest.mark.parametrize('with_velocity', [True, False])
+def test_without_the_compiled_path_pinocchio_gives_the_same_com(talos, monkeypatch,
+                                                                with_velocity):
+    data, _ = talos_placements(talos)
+    compiled, plain = np.empty((2, 3)), np.empty((2, 3))
+    CenterOfMassReader(talos.pin_model, data).read(with_velocity, compiled)
+    monkeypatch.setattr(center_of_mass, 'center_of_mass', None)
+    reader = CenterOfMassReader(talos.pin_model, data)
+    assert not reader.compiled
+    reader.read(with_velocity, plain)
+    np.testing.assert_allclose(plain, compiled, rtol=0, atol=1e-14)
+
+
+@compiled
+def test_translations_land_in_the_rows_the_parents_ask_for():
     table = np.arange(5 * 12, dtype=float).reshape(5, 12)
     table[:, :9] = np.eye(3).ravel()
     out = np.empty((3, 7))
-    frame_poses.to_poses(table, np.array([4, 0, 4], dtype=np.intp), out)
+    frame_poses.compose_poses(table, np.array([4, 0, 4], dtype=np.intp),
+                              np.tile(IDENTITY, (3, 1)), out)
     np.testing.assert_array_equal(out[:, :3], table[[4, 0, 4], 9:])
     np.testing.assert_array_equal(out[:, 3:], [[0, 0, 0, 1]] * 3)
+
+
+@compiled
+def test_a_frame_placement_is_composed_after_its_joint_placement():
+    joints, local = pin.SE3.Random(), pin.SE3.Random()
+    out = np.empty((1, 7))
+    frame_poses.compose_poses(frame_poses.placement_row(joints)[None], np.zeros(1, np.intp),
+                              frame_poses.placement_row(local)[None], out)
+    expected = joints * local
+    assert out[0, :3] == pytest.approx(expected.translation, abs=1e-15 * 8)
+    assert out[0, 3:] == pytest.approx(eigen_quaternion(expected.rotation), abs=1e-15 * 8)
 
 
 def read_only(array: np.ndarray) -> np.ndarray:
@@ -124,4 +184,21 @@ def read_only(array: np.ndarray) -> np.ndarray:
 ])
 def test_wrong_buffers_are_refused_not_read_past(table, ids, out, error):
     with pytest.raises(error):
-        frame_poses.to_poses(table, ids, out)
+        frame_poses.compose_poses(table, ids, np.tile(IDENTITY, (len(ids), 1)), out)
+
+
+@compiled
+@pytest.mark.parametrize('arguments, error', [
+    ((np.zeros((3, 12)), None, np.ones(2), np.zeros((3, 3)), np.empty((2, 3))), ValueError),
+    ((np.zeros((3, 12)), np.zeros((2, 6)), np.ones(3), np.zeros((3, 3)), np.empty((2, 3))),
+     ValueError),
+    ((np.zeros((3, 12)), None, np.ones(3), np.zeros((3, 2)), np.empty((2, 3))), ValueError),
+    ((np.zeros((3, 12)), None, np.ones(3), np.zeros((3, 3)), np.empty((1, 3))), ValueError),
+    ((np.zeros((3, 12)), None, np.ones(3), np.zeros((3, 3)), read_only(np.empty((2, 3)))),
+     ValueError),
+    ((np.zeros((3, 12)), None, np.ones(3, np.float32), np.zeros((3, 3)), np.empty((2, 3))),
+     TypeError),
+])
+def test_wrong_com_buffers_are_refused_not_read_past(arguments, error):
+    with pytest.raises(error):
+        center_of_mass.center_of_mass(*arguments)

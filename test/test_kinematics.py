@@ -16,7 +16,6 @@ from wbk_ros.core import (
     VelocityUnknownError,
     WholeBodyKinematics,
 )
-from wbk_ros.core.kinematics import pinocchio_view
 
 
 def rot_z(angle):
@@ -150,6 +149,23 @@ class TestOdometryConvention:
         assert k.frame_jacobian('imu', 'LOCAL') @ state.v == pytest.approx(twist, abs=1e-12)
 
 
+def test_frame_placements_and_contact_positions_follow_every_update(talos):
+    rng = np.random.default_rng(12)
+    wbk = WholeBodyKinematics(talos, contact_frames=['left_sole_link', 'right_sole_link'])
+    reference = talos.pin_model.createData()
+    for _ in range(3):
+        q, v = random_state(talos, rng)
+        k = wbk.update(q, v)
+        k.link_poses(), k.com()
+        pin.framesForwardKinematics(talos.pin_model, reference, q)
+        frame = talos.frame_id('arm_left_7_link')
+        assert k.frame_placement('arm_left_7_link').isApprox(reference.oMf[frame], 1e-12)
+        np.testing.assert_allclose(
+            k.contact_positions(),
+            [reference.oMf[talos.frame_id(name)].translation for name in wbk.contact_frames],
+            rtol=0, atol=1e-12)
+
+
 def test_no_velocity_means_no_residual_and_says_so(talos):
     wbk = WholeBodyKinematics(talos, contact_frames=['left_sole_link'])
     k = wbk.update(pin.neutral(talos.pin_model))
@@ -183,14 +199,9 @@ def test_com_matches_a_mass_weighted_sum(talos):
 def test_com_follows_every_update_of_one_kinematics(talos):
     rng = np.random.default_rng(9)
     wbk = WholeBodyKinematics(talos)
-    assert pinocchio_view(wbk.data.com) is not None, 'the CoM is read from Pinocchio in place'
     for _ in range(3):
         q, v = random_state(talos, rng)
         assert wbk.update(q, v).com() == pytest.approx(mass_weighted_com(talos, q), abs=1e-12)
-
-
-def test_a_vector_the_bindings_copy_is_not_aliased():
-    assert pinocchio_view([np.zeros(3)]) is None
 
 
 def test_poses_are_read_for_each_update_into_either_buffer(talos):

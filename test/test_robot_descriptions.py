@@ -72,7 +72,7 @@ def body_frame(pin_model, name: str) -> int:
 
 
 def assert_matches_reference(model: RobotModel, xml: str, seed: int) -> float:
-    """Poses and velocities of every link at a random state against mimic=False; worst error."""
+    """Poses and velocities of every link, and the CoM, at a random state against mimic=False."""
     rng = np.random.default_rng(seed)
     state = RobotState(model)
     base = rng.standard_normal(7)
@@ -99,6 +99,9 @@ def assert_matches_reference(model: RobotModel, xml: str, seed: int) -> float:
         expected = pin.getFrameVelocity(pin_model, data, frame,
                                         pin.ReferenceFrame.LOCAL_WORLD_ALIGNED).vector
         worst = max(worst, np.abs(velocity - expected).max())
+    if model.mass > 0:
+        worst = max(worst, np.abs(k.com() - pin.centerOfMass(pin_model, data, q, v)).max(),
+                    np.abs(k.com_velocity() - data.vcom[0]).max())
     assert worst < 1e-9, f'{model.name}: error {worst:.3g} against mimic=False'
     return worst
 

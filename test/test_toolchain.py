@@ -65,7 +65,7 @@ def test_license_headers():
 
 
 def test_the_compiled_pose_helper_is_built_where_the_tests_run():
-    assert frame_poses.to_poses is not None, 'run `make test` (it builds the extension)'
+    assert frame_poses.compose_poses is not None, 'run `make test` (it builds the extension)'
 
 
 def test_no_print_in_the_node():

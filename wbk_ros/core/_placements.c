@@ -2,10 +2,12 @@
  * Copyright 2026 wbk_ros developers
  * SPDX-License-Identifier: Apache-2.0
  *
- * World poses [x y z qx qy qz qw] of selected frames, in one call, from a table of placements.
+ * World poses [x y z qx qy qz qw] of selected frames, and the centre of mass, in one call each,
+ * from tables of Pinocchio's placements (and joint velocities).
  *
- * Per-frame or per-step Python calls cost a microsecond each, more than the kinematics; this
- * loop does in one call what would otherwise take a dozen numpy calls per update.
+ * Per-frame or per-step Python calls cost a microsecond each, more than the kinematics; these
+ * loops do in one call what would otherwise take a dozen numpy calls per update, and read
+ * only the frames and joints they need.
  */
 
 #include "_buffers.h"
@@ -13,6 +15,7 @@
 
 #define PLACEMENT_DOUBLES 12 /* rotation (3 x 3, column-major), then translation */
 #define POSE_DOUBLES 7
+#define MOTION_DOUBLES 6 /* linear, then angular */
 
 /* Write the unit quaternion [x y z w] (w >= 0) of the column-major rotation r into q.
  * Shepperd's method: the largest of 4w^2, 4x^2, 4y^2, 4z^2 picks the component to divide by,
@@ -57,67 +60,190 @@ static void rotation_to_quaternion(const double *r, double *q)
     q[3] = s * w;
 }
 
-/* Check the sizes and ids, then convert every selected placement. */
-static int convert(const Py_buffer *table, const Py_buffer *ids, const Py_buffer *out)
+/* out = a * b for placements [R column-major, t]: R = Ra Rb, t = Ra tb + ta. */
+static void compose(const double *restrict a, const double *restrict b, double *restrict out)
 {
-    const double *placements = table->buf;
-    const Py_ssize_t *frame_ids = ids->buf;
-    double *poses = out->buf;
-    const Py_ssize_t rows = table->len / (Py_ssize_t)(PLACEMENT_DOUBLES * sizeof(double));
-    const Py_ssize_t count = ids->len / (Py_ssize_t)sizeof(Py_ssize_t);
+    for (int c = 0; c < 4; ++c) {
+        const double b0 = b[3 * c], b1 = b[3 * c + 1], b2 = b[3 * c + 2];
+        out[3 * c] = a[0] * b0 + a[3] * b1 + a[6] * b2;
+        out[3 * c + 1] = a[1] * b0 + a[4] * b1 + a[7] * b2;
+        out[3 * c + 2] = a[2] * b0 + a[5] * b1 + a[8] * b2;
+    }
+    out[9] += a[9];
+    out[10] += a[10];
+    out[11] += a[11];
+}
 
-    if (table->len % (Py_ssize_t)(PLACEMENT_DOUBLES * sizeof(double)) != 0) {
-        PyErr_SetString(PyExc_ValueError, "table: rows of 12 float64s needed");
+/* Tell whether a placement is the identity (a link frame on its joint's origin). */
+static int is_identity(const double *m)
+{
+    static const double identity[PLACEMENT_DOUBLES] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+    for (int i = 0; i < PLACEMENT_DOUBLES; ++i) {
+        if (m[i] != identity[i]) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* Check that `rows` of `doubles` float64s fill `view` exactly; set an error otherwise. */
+static int check_rows(const Py_buffer *view, Py_ssize_t rows, Py_ssize_t doubles,
+                      const char *what)
+{
+    if (view->len != rows * doubles * (Py_ssize_t)sizeof(double)) {
+        PyErr_Format(PyExc_ValueError, "%s: %zd x %zd float64s needed", what, rows, doubles);
         return -1;
     }
-    if (out->len != count * (Py_ssize_t)(POSE_DOUBLES * sizeof(double))) {
-        PyErr_Format(PyExc_ValueError, "out: %zd x 7 float64s needed", count);
+    return 0;
+}
+
+/* Check parent ids against the joint table, then write each frame's world pose. */
+static int write_poses(const Py_buffer *joints, const Py_buffer *parents,
+                         const Py_buffer *local, const Py_buffer *out)
+{
+    const Py_ssize_t count = parents->len / (Py_ssize_t)sizeof(Py_ssize_t);
+    const Py_ssize_t rows = joints->len / (Py_ssize_t)(PLACEMENT_DOUBLES * sizeof(double));
+    const Py_ssize_t *parent_ids = parents->buf;
+    double placement[PLACEMENT_DOUBLES];
+
+    if (joints->len % (Py_ssize_t)(PLACEMENT_DOUBLES * sizeof(double)) != 0) {
+        PyErr_SetString(PyExc_ValueError, "joints: rows of 12 float64s needed");
+        return -1;
+    }
+    if (check_rows(local, count, PLACEMENT_DOUBLES, "local") < 0
+        || check_rows(out, count, POSE_DOUBLES, "out") < 0) {
         return -1;
     }
     for (Py_ssize_t i = 0; i < count; ++i) {
-        if (frame_ids[i] < 0 || frame_ids[i] >= rows) {
-            PyErr_Format(PyExc_IndexError, "frame id %zd not in a table of %zd", frame_ids[i],
+        if (parent_ids[i] < 0 || parent_ids[i] >= rows) {
+            PyErr_Format(PyExc_IndexError, "joint id %zd not in a table of %zd", parent_ids[i],
                          rows);
             return -1;
         }
     }
     for (Py_ssize_t i = 0; i < count; ++i) {
-        const double *placement = placements + PLACEMENT_DOUBLES * frame_ids[i];
-        double *pose = poses + POSE_DOUBLES * i;
-        pose[0] = placement[9];
-        pose[1] = placement[10];
-        pose[2] = placement[11];
-        rotation_to_quaternion(placement, pose + 3);
+        double *pose = (double *)out->buf + POSE_DOUBLES * i;
+        const double *joint = (const double *)joints->buf + PLACEMENT_DOUBLES * parent_ids[i];
+        const double *frame = (const double *)local->buf + PLACEMENT_DOUBLES * i;
+        const double *world = joint;
+        if (!is_identity(frame)) {
+            compose(joint, frame, placement);
+            world = placement;
+        }
+        pose[0] = world[9];
+        pose[1] = world[10];
+        pose[2] = world[11];
+        rotation_to_quaternion(world, pose + 3);
     }
     return 0;
 }
 
-static PyObject *to_poses(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *compose_poses(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
 {
-    Py_buffer table, ids, out;
-    int status;
+    Py_buffer views[4];
+    static const char *const names[4] = {"joints", "parents", "local", "out"};
+    static const Py_ssize_t sizes[4] = {sizeof(double), sizeof(Py_ssize_t), sizeof(double),
+                                        sizeof(double)};
+    int got = 0, status = -1;
 
     (void)module;
-    if (nargs != 3) {
-        PyErr_SetString(PyExc_TypeError, "to_poses(table, ids, out) takes 3 arguments");
+    if (nargs != 4) {
+        PyErr_SetString(PyExc_TypeError,
+                        "compose_poses(joints, parents, local, out) takes 4 arguments");
         return NULL;
     }
-    if (get_buffer(args[0], &table, sizeof(double), 0, "table") < 0) {
+    while (got < 4 && get_buffer(args[got], &views[got], sizes[got], got == 3,
+                                 names[got]) == 0) {
+        ++got;
+    }
+    if (got == 4) {
+        status = write_poses(&views[0], &views[1], &views[2], &views[3]);
+    }
+    while (got > 0) {
+        PyBuffer_Release(&views[--got]);
+    }
+    if (status < 0) {
         return NULL;
     }
-    if (get_buffer(args[1], &ids, sizeof(Py_ssize_t), 0, "ids") < 0) {
-        PyBuffer_Release(&table);
+    Py_RETURN_NONE;
+}
+
+/* Sum each joint's mass, first moment and its rate in the world frame; divide by the mass. */
+static int sum_com(const Py_buffer *joints, const Py_buffer *velocities,
+                   const Py_buffer *masses, const Py_buffer *levers, const Py_buffer *out)
+{
+    const Py_ssize_t count = masses->len / (Py_ssize_t)sizeof(double);
+    const double *mass = masses->buf, *lever = levers->buf;
+    double *com = out->buf, total = 0.0;
+
+    if (check_rows(joints, count, PLACEMENT_DOUBLES, "joints") < 0
+        || (velocities != NULL && check_rows(velocities, count, MOTION_DOUBLES,
+                                             "velocities") < 0)
+        || check_rows(levers, count, 3, "levers") < 0 || check_rows(out, 2, 3, "out") < 0) {
+        return -1;
+    }
+    for (int r = 0; r < 6; ++r) {
+        com[r] = 0.0;
+    }
+    for (Py_ssize_t i = 1; i < count; ++i) {
+        const double *m = (const double *)joints->buf + PLACEMENT_DOUBLES * i;
+        const double *c = lever + 3 * i;
+        total += mass[i];
+        for (int r = 0; r < 3; ++r) {
+            com[r] += mass[i] * (m[r] * c[0] + m[3 + r] * c[1] + m[6 + r] * c[2] + m[9 + r]);
+        }
+        if (velocities != NULL) {
+            const double *v = (const double *)velocities->buf + MOTION_DOUBLES * i;
+            const double *w = v + 3;
+            const double local[3] = {
+                mass[i] * (w[1] * c[2] - w[2] * c[1] + v[0]),
+                mass[i] * (w[2] * c[0] - w[0] * c[2] + v[1]),
+                mass[i] * (w[0] * c[1] - w[1] * c[0] + v[2]),
+            };
+            for (int r = 0; r < 3; ++r) {
+                com[3 + r] += m[r] * local[0] + m[3 + r] * local[1] + m[6 + r] * local[2];
+            }
+        }
+    }
+    for (int r = 0; r < 6; ++r) {
+        com[r] /= total;
+    }
+    return 0;
+}
+
+static PyObject *center_of_mass(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    Py_buffer views[5];
+    static const char *const names[5] = {"joints", "velocities", "masses", "levers", "out"};
+    int got = 0, status = -1;
+    const int with_velocity = nargs == 5 && args[1] != Py_None;
+
+    (void)module;
+    if (nargs != 5) {
+        PyErr_SetString(PyExc_TypeError, "center_of_mass(joints, velocities, masses, levers, "
+                                         "out) takes 5 arguments");
         return NULL;
     }
-    if (get_buffer(args[2], &out, sizeof(double), 1, "out") < 0) {
-        PyBuffer_Release(&ids);
-        PyBuffer_Release(&table);
-        return NULL;
+    while (got < 5) {
+        if (got == 1 && !with_velocity) {
+            views[got++].obj = NULL;
+            continue;
+        }
+        if (get_buffer(args[got], &views[got], sizeof(double), got == 4, names[got]) < 0) {
+            break;
+        }
+        ++got;
     }
-    status = convert(&table, &ids, &out);
-    PyBuffer_Release(&out);
-    PyBuffer_Release(&ids);
-    PyBuffer_Release(&table);
+    if (got == 5) {
+        status = sum_com(&views[0], with_velocity ? &views[1] : NULL, &views[2], &views[3],
+                         &views[4]);
+    }
+    while (got > 0) {
+        --got;
+        if (views[got].obj != NULL) {
+            PyBuffer_Release(&views[got]);
+        }
+    }
     if (status < 0) {
         return NULL;
     }
@@ -125,15 +251,20 @@ static PyObject *to_poses(PyObject *module, PyObject *const *args, Py_ssize_t na
 }
 
 static PyMethodDef methods[] = {
-    {"to_poses", (PyCFunction)(void (*)(void))to_poses, METH_FASTCALL,
-     "to_poses(table, ids, out): write [x y z qx qy qz qw] (qw >= 0) of table[ids] into out.\n\n"
-     "table: C-contiguous float64 rows [R column-major, t]; ids: intp; out: (len(ids), 7)."},
+    {"compose_poses", (PyCFunction)(void (*)(void))compose_poses, METH_FASTCALL,
+     "compose_poses(joints, parents, local, out): out[i] = pose of joints[parents[i]] * local[i].\n\n"
+     "joints, local: float64 rows [R column-major, t]; parents: intp; out: (len(parents), 7)."},
+    {"center_of_mass", (PyCFunction)(void (*)(void))center_of_mass, METH_FASTCALL,
+     "center_of_mass(joints, velocities, masses, levers, out): CoM and its velocity.\n\n"
+     "Joints 1.. of the tables (0 is the universe): joints rows [R, t] (world placements),\n"
+     "velocities rows [linear, angular] in each joint's frame (None: no velocity), masses,\n"
+     "levers (n, 3) in each joint's frame; out (2, 3): the world CoM and its velocity."},
     {NULL, NULL, 0, NULL},
 };
 
 static struct PyModuleDef module = {
     PyModuleDef_HEAD_INIT, "_placements",
-    "World poses of many frames from a table of placements, in one call.", -1, methods,
+    "World poses of many frames, and the centre of mass, from tables of placements.", -1, methods,
 };
 
 PyMODINIT_FUNC PyInit__placements(void)

@@ -7,6 +7,7 @@ from typing import Optional, Sequence
 import numpy as np
 import pinocchio as pin
 
+from wbk_ros.core.center_of_mass import CenterOfMassReader
 from wbk_ros.core.contacts import stack_rows
 from wbk_ros.core.errors import StaleKinematicsError, VelocityUnknownError
 from wbk_ros.core.frame_poses import FramePoseReader
@@ -24,19 +25,22 @@ SECOND_ORDER_PASS = 'second-order pass'
 """Cache key set once the pass with v and zero joint acceleration ran."""
 JACOBIAN_PASS = 'jacobian pass'
 """Cache key set once the joint Jacobians of this update's q were computed."""
+FRAME_PLACEMENTS = 'frame placements'
+"""Cache key set once every frame's world placement (`data.oMf`) of this update was computed."""
 
 
 class WholeBodyKinematics:
     """
     Runs the Pinocchio work once per state; what it derives is cached until the next update.
 
-    Per update: forward kinematics (with v where given, one pass), all frame placements and each
-    contact frame's twist `{}_R v_i = J_i v` in `reference_frame` R, read from the pass's joint
-    velocities. Everything else (the Jacobians, link poses, CoM, task quantities, drift,
-    momentum) is computed on first request and kept in one cache that `update()` clears: the
-    default outputs need no Jacobian, and a pass over every joint's Jacobian costs as much as
-    the forward kinematics. The methods below read the last update; `Kinematics` is the
-    handle that checks it is still the last.
+    Per update: forward kinematics (with v where given, one pass) and each contact frame's twist
+    `{}_R v_i = J_i v` in `reference_frame` R, read from the pass's joint velocities. Everything
+    else (link poses and the CoM from the joints' placements, the frames' placements, the
+    Jacobians, task quantities, drift, momentum) is computed on first request and kept in one
+    cache that `update()` clears: the default outputs need no Jacobian nor any frame's
+    placement, and a pass over every joint's Jacobian costs as much as the forward kinematics.
+    The methods below read the last update; `Kinematics` is the handle that checks it is still
+    the last.
     """
 
     def __init__(self, model: RobotModel, links: Optional[Sequence[str]] = None,
@@ -67,10 +71,11 @@ class WholeBodyKinematics:
         """The velocity of the last update that had one (independent coordinates)."""
         self._coupling = model.coupling
         """Set where mimic joints are driven here: Pinocchio runs the full q, v."""
-        self.link_pose_reader = FramePoseReader(self.data, [model.frame_id(name, 'link')
-                                                            for name in self.link_names])
-        """Reads the selected links' world poses from the last update's placements."""
-        self._task_poses = FramePoseReader(self.data, self.task_ids)
+        self.link_pose_reader = FramePoseReader(
+            model.pin_model, self.data, [model.frame_id(name, 'link') for name in self.link_names])
+        """Reads the selected links' world poses from the last update's joint placements."""
+        self._task_poses = FramePoseReader(model.pin_model, self.data, self.task_ids)
+        self._com_reader = CenterOfMassReader(model.pin_model, self.data)
         rows, contacts = self.contact_model.rows, len(self.contact_ids)
         self._velocities = np.zeros((contacts, 6))
         self._constraint_rows = np.array(
@@ -81,8 +86,6 @@ class WholeBodyKinematics:
         self._residual = (self._velocities.reshape(-1) if self._residual_is_view
                           else np.zeros(rows * contacts))
         self._com = np.zeros((2, 3))
-        self._pinocchio_com = pinocchio_view(self.data.com)
-        """`data.com[0]` aliased once (None where the bindings copy): indexing it costs more."""
         self._zero_a = np.zeros(model.pin_model.nv)
         """The joint acceleration of the second-order pass."""
         self._q: Optional[np.ndarray] = None
@@ -123,7 +126,6 @@ class WholeBodyKinematics:
             cache[VELOCITY_PASS] = True
         else:
             pin.forwardKinematics(model, data, q)
-        pin.updateFramePlacements(model, data)
         if has_velocity:
             frame_velocity = pin.getFrameVelocity
             for frame_id, twist in zip(self.contact_ids, self._velocities):
@@ -299,15 +301,7 @@ class WholeBodyKinematics:
     def center_of_mass(self) -> tuple:
         """Return (position [m], velocity [m/s]) of the CoM in the world frame, read-only."""
         if 'com' not in self._cache:
-            data = self.data
-            if VELOCITY_PASS in self._cache:
-                pin.centerOfMass(self.model.pin_model, data, pin.KinematicLevel.VELOCITY, False)
-                self._com[1] = data.vcom[0]
-            else:
-                pin.centerOfMass(self.model.pin_model, data, pin.KinematicLevel.POSITION, False)
-                self._com[1] = 0.0
-            com = self._pinocchio_com
-            self._com[0] = data.com[0] if com is None else com
+            self._com_reader.read(VELOCITY_PASS in self._cache, self._com)
             self._cache['com'] = True
         return self._read_only['com'], self._read_only['com_velocity']
 
@@ -321,6 +315,9 @@ class WholeBodyKinematics:
 
     def frame_placement(self, frame_id: int) -> pin.SE3:
         """World placement `world_M_frame` of the frame with Pinocchio index `frame_id`."""
+        if FRAME_PLACEMENTS not in self._cache:
+            pin.updateFramePlacements(self.model.pin_model, self.data)
+            self._cache[FRAME_PLACEMENTS] = True
         return self.data.oMf[frame_id]
 
     def frame_jacobian(self, frame_id: int, reference_frame: pin.ReferenceFrame) -> np.ndarray:
@@ -480,19 +477,6 @@ class Kinematics:
     def com_velocity(self) -> np.ndarray:
         """Center of mass velocity [m/s] in the world frame."""
         return self._velocity_owner('CoM velocity').center_of_mass()[1]
-
-
-def pinocchio_view(vectors) -> Optional[np.ndarray]:
-    """
-    Return a read-only view aliasing `vectors[0]` in Pinocchio's memory, or None if it is a copy.
-
-    Valid while the Data lives; its vectors are sized once, at createData.
-    """
-    first, again = vectors[0], vectors[0]
-    if first.flags.owndata or (first.__array_interface__['data'][0]
-                               != again.__array_interface__['data'][0]):
-        return None
-    return read_only(first)
 
 
 def read_only(array: np.ndarray) -> np.ndarray:
