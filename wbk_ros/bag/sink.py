@@ -2,6 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """The bag tool's Sink: each output a connection of a rosbags writer, written at log time."""
 
+import functools
+
 from rosbags.typesys import get_typestore, Stores
 
 from wbk_ros.pipeline.outputs import Output, Sender
@@ -35,7 +37,8 @@ class BagSink:
 
     Messages are held and written about BATCH at a time, in the order they were sent: the pipeline
     and the writer then each run on warm caches instead of evicting each other's on every
-    message (measured: 2.0x the copy floor's time written one by one, see the README).
+    message (measured: 2.0x the copy floor's time written one by one, see the README). Each
+    output's sender is the writer's own `put`, bound to its connection: one call per message.
     """
 
     def __init__(self, writer, namespace: str = '', node_name: str = 'wbk'):
@@ -43,20 +46,19 @@ class BagSink:
         self._writer = writer
         self._namespace, self._node_name = namespace, node_name
         self._connections: dict = {}
-        self._held: list = []
-        """(connection, log time, bytes) not yet written."""
-        self.log_ns = 0
+
+    @property
+    def log_ns(self) -> int:
         """Log time of the message being processed; outputs are written at it."""
+        return self._writer.log_ns
 
     def write(self, connection, log_ns: int, data) -> None:
         """Write a message (a copy of `data`) after those sent before it."""
-        self._held.append((connection, log_ns, bytes(data)))
+        self._writer.put_at(connection, log_ns, data)
 
     def flush(self) -> None:
         """Write every held message."""
-        if self._held:
-            self._writer.write_all(self._held)
-            self._held.clear()
+        self._writer.flush()
 
     def connection(self, topic: str, msgtype: str, definition: str = '', qos: tuple = ()):
         """
@@ -75,14 +77,14 @@ class BagSink:
         """Return the sender writing `output` at the current log time."""
         connection = self.connection(resolve(output.topic, self._namespace, self._node_name),
                                      type_name(output.msg_type))
-        held = self._held
-        return lambda payload: held.append((connection, self.log_ns, bytes(payload)))
+        return functools.partial(self._writer.put, connection)
 
     def retire(self, output: Output) -> None:
         """Keep the connection: a bag's topics stay listed once written."""
 
     def at(self, log_ns: int) -> None:
         """Write the sends that follow at `log_ns`; write the held ones once BATCH are held."""
-        self.log_ns = log_ns
-        if len(self._held) >= BATCH:
-            self.flush()
+        writer = self._writer
+        writer.log_ns = log_ns
+        if writer.held >= BATCH:
+            writer.flush()

@@ -34,24 +34,49 @@ def add_connection(writer: Writer, topic: str, msgtype: str, definition: str, qo
 
 
 class LocalWriter:
-    """A rosbags Writer in this process."""
+    """
+    A rosbags Writer in this process, given messages held in batches.
+
+    Writers take `put(connection, bytes)` at the current `log_ns` (or `put_at` another), copy
+    the bytes at once (a message buffer is written again by the next update), and write what
+    they hold on `flush()`, in the order it was put; `held` counts what they hold.
+    """
 
     def __init__(self, path: Path, storage_plugin):
         self._writer = Writer(path, version=Writer.VERSION_LATEST, storage_plugin=storage_plugin)
         self._writer.open()
+        self.log_ns = 0
+        """The log time `put` writes at."""
+        self._held: list = []
+        """(connection, log time, bytes) not yet written."""
+
+    @property
+    def held(self) -> int:
+        """Return how many messages are put and not yet written."""
+        return len(self._held)
 
     def add_connection(self, topic: str, msgtype: str, definition: str = '', qos: tuple = ()):
         """Add a topic; return the handle its messages are written with."""
         return add_connection(self._writer, topic, msgtype, definition, qos)
 
-    def write_all(self, held: list) -> None:
-        """Write (connection, log time, bytes) messages in order."""
+    def put(self, connection, data) -> None:
+        """Hold a copy of `data` to write on `connection` at `log_ns`."""
+        self._held.append((connection, self.log_ns, bytes(data)))
+
+    def put_at(self, connection, log_ns: int, data) -> None:
+        """Hold a copy of `data` to write on `connection` at `log_ns`."""
+        self._held.append((connection, log_ns, bytes(data)))
+
+    def flush(self) -> None:
+        """Write every held message, in order."""
         write = self._writer.write
-        for connection, log_ns, data in held:
+        for connection, log_ns, data in self._held:
             write(connection, log_ns, data)
+        self._held.clear()
 
     def close(self) -> None:
-        """Finish the bag."""
+        """Write what is held and finish the bag."""
+        self.flush()
         self._writer.close()
 
 
@@ -64,12 +89,12 @@ SLABS = 3
 
 class ProcessWriter:
     """
-    A rosbags Writer in a child process, fed batches of held messages.
+    A rosbags Writer in a child process, fed batches of held messages (LocalWriter's calls).
 
-    The bytes of a batch are copied into a shared-memory slab and only (connection, log time,
-    offset, size) go through the pipe: pickling and piping every byte cost the pipeline a
-    fifth of its time. The child says when it has written a slab, and the slab is filled
-    again only then; a message larger than a slab goes through the pipe whole.
+    Each message put is copied straight into a shared-memory slab and only (connection, log
+    time, offset, size) go through the pipe, a slab at a time: pickling and piping every byte
+    cost the pipeline a fifth of its time. The child says when it has written a slab, and the
+    slab is filled again only then; a message larger than a slab goes through the pipe whole.
     """
 
     def __init__(self, path: Path, storage_plugin):
@@ -85,6 +110,19 @@ class ProcessWriter:
         child.close()
         self._count = 0
         self._closed = False
+        self.log_ns = 0
+        """The log time `put` writes at."""
+        self._slab = self._free_slab()
+        self._view = self._slabs[self._slab].buf
+        self._at = 0
+        """Bytes of the current slab filled."""
+        self._entries: list = []
+        """(connection index, log time, offset, size) of the current slab."""
+
+    @property
+    def held(self) -> int:
+        """Return how many messages are put and not yet sent to the child."""
+        return len(self._entries)
 
     def add_connection(self, topic: str, msgtype: str, definition: str = '', qos: tuple = ()):
         """Add a topic in the child; return its index there."""
@@ -92,23 +130,39 @@ class ProcessWriter:
         self._count += 1
         return self._count - 1
 
-    def write_all(self, held: list) -> None:
-        """Send (connection index, log time, bytes) messages to the child, which writes them."""
-        entries, at, slab = [], 0, None
-        for connection, log_ns, data in held:
-            size = len(data)
-            if size > SLAB_BYTES:
-                self._send_slab(slab, entries)
-                entries, at, slab = [], 0, None
-                self._pipe.send(('write', [(connection, log_ns, data)]))
-                continue
-            if slab is None or at + size > SLAB_BYTES:
-                self._send_slab(slab, entries)
-                entries, at, slab = [], 0, self._free_slab()
-            self._slabs[slab].buf[at:at + size] = data
-            entries.append((connection, log_ns, at, size))
-            at += size
-        self._send_slab(slab, entries)
+    def put(self, connection: int, data) -> None:
+        """Copy `data` into the slab, to write on `connection` at `log_ns`."""
+        at = self._at
+        end = at + len(data)
+        if end > SLAB_BYTES:
+            self.put_at(connection, self.log_ns, data)
+            return
+        self._view[at:end] = data
+        self._entries.append((connection, self.log_ns, at, end - at))
+        self._at = end
+
+    def put_at(self, connection: int, log_ns: int, data) -> None:
+        """Copy `data` into the slab (the next one if it is full), to write at `log_ns`."""
+        size = len(data)
+        if size > SLAB_BYTES:
+            self.flush()
+            self._pipe.send(('write', [(connection, log_ns, bytes(data))]))
+            return
+        if self._at + size > SLAB_BYTES:
+            self.flush()
+        self._view[self._at:self._at + size] = data
+        self._entries.append((connection, log_ns, self._at, size))
+        self._at += size
+
+    def flush(self) -> None:
+        """Send the current slab's messages to the child, which writes them; take the next."""
+        if not self._entries:
+            return
+        self._busy[self._slab] = True
+        self._pipe.send(('slab', self._slab, self._entries))
+        self._slab = self._free_slab()
+        self._view = self._slabs[self._slab].buf
+        self._at, self._entries = 0, []
 
     def _free_slab(self) -> int:
         """Return the next slab, once the child has written what it held."""
@@ -121,17 +175,15 @@ class ProcessWriter:
         self._next = (slab + 1) % SLABS
         return slab
 
-    def _send_slab(self, slab, entries: list) -> None:
-        if slab is not None and entries:
-            self._busy[slab] = True
-            self._pipe.send(('slab', slab, entries))
-
     def close(self) -> None:
         """Finish the bag in the child and wait for it; OSError with its reason if it failed."""
         if self._closed:
             return
         self._closed = True
+        self._view = None
         try:
+            if self._entries:
+                self._pipe.send(('slab', self._slab, self._entries))
             self._pipe.send(('close',))
             error = None
             while True:
