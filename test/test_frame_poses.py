@@ -1,14 +1,15 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The compiled poses and CoM against Eigen and Pinocchio, and the mapped joint memory."""
+"""The compiled poses, twists and CoM against Eigen and Pinocchio, and the mapped memory."""
 from hypothesis import given, settings, strategies as st
 import numpy as np
 import pinocchio as pin
 import pytest
 from support.kinematics_reference import random_state
-from wbk_ros.core import center_of_mass, frame_poses
+from wbk_ros.core import center_of_mass, frame_poses, frame_velocities
 from wbk_ros.core.center_of_mass import CenterOfMassReader
 from wbk_ros.core.frame_poses import FramePoseReader
+from wbk_ros.core.frame_velocities import FrameVelocityReader
 
 IDENTITY = np.concatenate((np.eye(3).ravel(), np.zeros(3)))
 compiled = pytest.mark.skipif(
@@ -202,3 +203,55 @@ def test_wrong_buffers_are_refused_not_read_past(table, ids, out, error):
 def test_wrong_com_buffers_are_refused_not_read_past(arguments, error):
     with pytest.raises(error):
         center_of_mass.center_of_mass(*arguments)
+
+
+FRAMES = [pin.ReferenceFrame.LOCAL, pin.ReferenceFrame.WORLD,
+          pin.ReferenceFrame.LOCAL_WORLD_ALIGNED]
+
+
+@compiled
+@pytest.mark.parametrize('reference_frame', FRAMES)
+def test_frame_twists_are_pinocchios(talos, reference_frame):
+    data, _ = talos_placements(talos)
+    ids = [talos.frame_id(name) for name in ('left_sole_link', 'right_sole_link', 'imu_link',
+                                             'gripper_left_fingertip_1_link')]
+    reader = FrameVelocityReader(talos.pin_model, data, ids, reference_frame)
+    assert reader.compiled
+    out = np.empty((len(ids), 6))
+    reader.read(out)
+    expected = [pin.getFrameVelocity(talos.pin_model, data, i, reference_frame).vector
+                for i in ids]
+    np.testing.assert_allclose(out, expected, rtol=0, atol=1e-13)
+
+
+@compiled
+def test_without_the_compiled_path_pinocchio_gives_the_same_twists(talos, monkeypatch):
+    data, _ = talos_placements(talos)
+    ids = [talos.frame_id('left_sole_link')]
+    compiled, plain = np.empty((1, 6)), np.empty((1, 6))
+    FrameVelocityReader(talos.pin_model, data, ids, FRAMES[0]).read(compiled)
+    monkeypatch.setattr(frame_velocities, 'frame_twists', None)
+    reader = FrameVelocityReader(talos.pin_model, data, ids, FRAMES[0])
+    assert not reader.compiled
+    reader.read(plain)
+    np.testing.assert_allclose(plain, compiled, rtol=0, atol=1e-13)
+
+
+@compiled
+@pytest.mark.parametrize('arguments, error', [
+    ((np.zeros((3, 12)), np.zeros((3, 6)), np.array([3], np.intp), np.zeros((1, 12)), 1,
+      np.empty((1, 6))), IndexError),
+    ((np.zeros((3, 12)), np.zeros((2, 6)), np.array([0], np.intp), np.zeros((1, 12)), 1,
+      np.empty((1, 6))), ValueError),
+    ((np.zeros((3, 12)), np.zeros((3, 6)), np.array([0], np.intp), np.zeros((1, 12)), 3,
+      np.empty((1, 6))), ValueError),
+    ((np.zeros((3, 12)), np.zeros((3, 6)), np.array([0], np.intp), np.zeros((1, 12)), 1,
+      np.empty((2, 6))), ValueError),
+    ((np.zeros((3, 12)), np.zeros((3, 6)), np.array([0], np.int32), np.zeros((1, 12)), 1,
+      np.empty((1, 6))), TypeError),
+    ((np.zeros((3, 12)), np.zeros((3, 6)), np.array([0], np.intp), np.zeros((1, 12)), 'x',
+      np.empty((1, 6))), TypeError),
+])
+def test_wrong_twist_buffers_are_refused_not_read_past(arguments, error):
+    with pytest.raises(error):
+        frame_velocities.frame_twists(*arguments)

@@ -2,8 +2,8 @@
  * Copyright 2026 wbk_ros developers
  * SPDX-License-Identifier: Apache-2.0
  *
- * World poses [x y z qx qy qz qw] of selected frames, and the centre of mass, in one call each,
- * from tables of Pinocchio's placements (and joint velocities).
+ * World poses [x y z qx qy qz qw] and twists of selected frames, and the centre of mass, in one
+ * call each, from tables of Pinocchio's joint placements and joint velocities.
  *
  * Per-frame or per-step Python calls cost a microsecond each, more than the kinematics; these
  * loops do in one call what would otherwise take a dozen numpy calls per update, and read
@@ -168,6 +168,104 @@ static PyObject *compose_poses(PyObject *module, PyObject *const *args, Py_ssize
     Py_RETURN_NONE;
 }
 
+enum { WORLD = 0, LOCAL = 1, LOCAL_WORLD_ALIGNED = 2 }; /* pinocchio.ReferenceFrame */
+
+/* out = R x (transpose: R^T x) for a column-major rotation R. */
+static void rotate(const double *r, const double *x, int transpose, double *out)
+{
+    for (int i = 0; i < 3; ++i) {
+        out[i] = transpose ? r[3 * i] * x[0] + r[3 * i + 1] * x[1] + r[3 * i + 2] * x[2]
+                           : r[i] * x[0] + r[3 + i] * x[1] + r[6 + i] * x[2];
+    }
+}
+
+/* Write each frame's twist [linear, angular] in `frame`, as pinocchio.getFrameVelocity does. */
+static int write_twists(const Py_buffer *joints, const Py_buffer *velocities,
+                        const Py_buffer *parents, const Py_buffer *local, int frame,
+                        const Py_buffer *out)
+{
+    const Py_ssize_t count = parents->len / (Py_ssize_t)sizeof(Py_ssize_t);
+    const Py_ssize_t rows = joints->len / (Py_ssize_t)(PLACEMENT_DOUBLES * sizeof(double));
+    const Py_ssize_t *parent_ids = parents->buf;
+
+    if (frame != WORLD && frame != LOCAL && frame != LOCAL_WORLD_ALIGNED) {
+        PyErr_Format(PyExc_ValueError, "frame: %d is no pinocchio.ReferenceFrame", frame);
+        return -1;
+    }
+    if (check_rows(joints, rows, PLACEMENT_DOUBLES, "joints") < 0
+        || check_rows(velocities, rows, MOTION_DOUBLES, "velocities") < 0
+        || check_rows(local, count, PLACEMENT_DOUBLES, "local") < 0
+        || check_rows(out, count, MOTION_DOUBLES, "out") < 0) {
+        return -1;
+    }
+    for (Py_ssize_t i = 0; i < count; ++i) {
+        if (parent_ids[i] < 0 || parent_ids[i] >= rows) {
+            PyErr_Format(PyExc_IndexError, "joint id %zd not in a table of %zd", parent_ids[i],
+                         rows);
+            return -1;
+        }
+    }
+    for (Py_ssize_t i = 0; i < count; ++i) {
+        const double *m = (const double *)joints->buf + PLACEMENT_DOUBLES * parent_ids[i];
+        const double *v = (const double *)velocities->buf + MOTION_DOUBLES * parent_ids[i];
+        const double *w = v + 3, *placement = (const double *)local->buf + PLACEMENT_DOUBLES * i;
+        const double *p = placement + 9;
+        double *twist = (double *)out->buf + MOTION_DOUBLES * i;
+        const double at_frame[3] = {v[0] + w[1] * p[2] - w[2] * p[1],
+                                    v[1] + w[2] * p[0] - w[0] * p[2],
+                                    v[2] + w[0] * p[1] - w[1] * p[0]};
+        if (frame == LOCAL) {
+            rotate(placement, at_frame, 1, twist);
+            rotate(placement, w, 1, twist + 3);
+        } else if (frame == LOCAL_WORLD_ALIGNED) {
+            rotate(m, at_frame, 0, twist);
+            rotate(m, w, 0, twist + 3);
+        } else {
+            const double *t = m + 9, *ow = twist + 3;
+            rotate(m, w, 0, twist + 3);
+            rotate(m, v, 0, twist);
+            twist[0] += t[1] * ow[2] - t[2] * ow[1];
+            twist[1] += t[2] * ow[0] - t[0] * ow[2];
+            twist[2] += t[0] * ow[1] - t[1] * ow[0];
+        }
+    }
+    return 0;
+}
+
+static PyObject *frame_twists(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    Py_buffer views[5];
+    static const char *const names[5] = {"joints", "velocities", "parents", "local", "out"};
+    static const Py_ssize_t sizes[5] = {sizeof(double), sizeof(double), sizeof(Py_ssize_t),
+                                        sizeof(double), sizeof(double)};
+    int got = 0, status = -1, frame;
+
+    (void)module;
+    if (nargs != 6) {
+        PyErr_SetString(PyExc_TypeError, "frame_twists(joints, velocities, parents, local, "
+                                         "frame, out) takes 6 arguments");
+        return NULL;
+    }
+    frame = (int)PyLong_AsLong(args[4]);
+    if (frame == -1 && PyErr_Occurred()) {
+        return NULL;
+    }
+    while (got < 5 && get_buffer(args[got < 4 ? got : 5], &views[got], sizes[got], got == 4,
+                                 names[got]) == 0) {
+        ++got;
+    }
+    if (got == 5) {
+        status = write_twists(&views[0], &views[1], &views[2], &views[3], frame, &views[4]);
+    }
+    while (got > 0) {
+        PyBuffer_Release(&views[--got]);
+    }
+    if (status < 0) {
+        return NULL;
+    }
+    Py_RETURN_NONE;
+}
+
 /* Sum each joint's mass, first moment and its rate in the world frame; divide by the mass. */
 static int sum_com(const Py_buffer *joints, const Py_buffer *velocities,
                    const Py_buffer *masses, const Py_buffer *levers, const Py_buffer *out)
@@ -254,6 +352,11 @@ static PyMethodDef methods[] = {
     {"compose_poses", (PyCFunction)(void (*)(void))compose_poses, METH_FASTCALL,
      "compose_poses(joints, parents, local, out): out[i] = pose of joints[parents[i]] * local[i].\n\n"
      "joints, local: float64 rows [R column-major, t]; parents: intp; out: (len(parents), 7)."},
+    {"frame_twists", (PyCFunction)(void (*)(void))frame_twists, METH_FASTCALL,
+     "frame_twists(joints, velocities, parents, local, frame, out): frames' twists.\n\n"
+     "out[i] = [linear, angular] of the frame local[i] on joint parents[i] in `frame`\n"
+     "(int(pinocchio.ReferenceFrame)), as pinocchio.getFrameVelocity gives it; joints and\n"
+     "velocities are the tables of every joint's world placement and twist in its frame."},
     {"center_of_mass", (PyCFunction)(void (*)(void))center_of_mass, METH_FASTCALL,
      "center_of_mass(joints, velocities, masses, levers, out): CoM and its velocity.\n\n"
      "Joints 1.. of the tables (0 is the universe): joints rows [R, t] (world placements),\n"
@@ -264,7 +367,7 @@ static PyMethodDef methods[] = {
 
 static struct PyModuleDef module = {
     PyModuleDef_HEAD_INIT, "_placements",
-    "World poses of many frames, and the centre of mass, from tables of placements.", -1, methods,
+    "World poses and twists of many frames, and the CoM, from tables of placements.", -1, methods,
 };
 
 PyMODINIT_FUNC PyInit__placements(void)

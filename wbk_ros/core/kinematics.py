@@ -11,6 +11,7 @@ from wbk_ros.core.center_of_mass import CenterOfMassReader
 from wbk_ros.core.contacts import stack_rows
 from wbk_ros.core.errors import StaleKinematicsError, VelocityUnknownError
 from wbk_ros.core.frame_poses import FramePoseReader
+from wbk_ros.core.frame_velocities import FrameVelocityReader
 from wbk_ros.core.model import RobotModel
 from wbk_ros.core.reference_frames import (
     ContactModel,
@@ -76,6 +77,8 @@ class WholeBodyKinematics:
         """Reads the selected links' world poses from the last update's joint placements."""
         self._task_poses = FramePoseReader(model.pin_model, self.data, self.task_ids)
         self._com_reader = CenterOfMassReader(model.pin_model, self.data)
+        self._contact_twists = FrameVelocityReader(model.pin_model, self.data, self.contact_ids,
+                                                   self.reference_frame)
         rows, contacts = self.contact_model.rows, len(self.contact_ids)
         self._velocities = np.zeros((contacts, 6))
         self._constraint_rows = np.array(
@@ -110,7 +113,7 @@ class WholeBodyKinematics:
 
     def update(self, q: np.ndarray, v: Optional[np.ndarray] = None) -> 'Kinematics':
         """Compute the kinematics of configuration q and, if given, velocity v."""
-        model, data, frame = self.model.pin_model, self.data, self.reference_frame
+        model, data = self.model.pin_model, self.data
         coupling = self._coupling
         cache = self._cache
         cache.clear()
@@ -127,9 +130,7 @@ class WholeBodyKinematics:
         else:
             pin.forwardKinematics(model, data, q)
         if has_velocity:
-            frame_velocity = pin.getFrameVelocity
-            for frame_id, twist in zip(self.contact_ids, self._velocities):
-                twist[:] = frame_velocity(model, data, frame_id, frame).vector
+            self._contact_twists.read(self._velocities)
             if not self._residual_is_view:
                 self._velocities.reshape(-1).take(self._constraint_rows, 0, self._residual,
                                                   'clip')
