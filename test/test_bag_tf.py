@@ -10,8 +10,10 @@ from std_msgs.msg import String
 from support.bag_files import motion, read_bag, write_bag
 from support.robots import robot_urdf, TALOS
 from test_bag import run
+from wbk_ros.bag import tf
 from wbk_ros.bag.sink import TYPESTORE
 from wbk_ros.core import RobotModel
+from wbk_ros.wire.tf_template import TransformsTemplate
 import yaml
 
 MODEL = RobotModel.from_file(robot_urdf(TALOS))
@@ -67,3 +69,37 @@ def test_tf_static_is_offered_latched_and_tf_can_be_turned_off(tmp_path):
             assert message.transforms[0].child_frame_id == 'base_link'
     assert run(bag, '-o', tmp_path / 'off', '--tf', '0') == 0
     assert '/tf' not in read_bag(tmp_path / 'off')
+
+
+def test_the_compiled_joints_match_numpys_and_every_transform_is_stamped(tmp_path,
+                                                                         monkeypatch):
+    bag = write_bag(tmp_path / 'in', motion(MODEL, 100), urdf=URDF)
+    assert run(bag, '-o', tmp_path / 'compiled', '--no-copy-inputs') == 0
+    monkeypatch.setattr(tf, 'compiled_relative_poses', None)
+    assert run(bag, '-o', tmp_path / 'numpy', '--no-copy-inputs') == 0
+    compiled, plain = (read_bag(tmp_path / name)['/tf'] for name in ('compiled', 'numpy'))
+    assert len(compiled) == len(plain) == 3
+    for (log_ns, data), (plain_ns, plain_data) in zip(compiled, plain):
+        got, expected = (TYPESTORE.deserialize_cdr(d, TF) for d in (data, plain_data))
+        assert log_ns == plain_ns
+        for a, b in zip(got.transforms, expected.transforms):
+            assert (a.header.stamp.sec, a.header.stamp.nanosec) == (
+                b.header.stamp.sec, b.header.stamp.nanosec) == (
+                got.transforms[0].header.stamp.sec, got.transforms[0].header.stamp.nanosec)
+            assert (a.header.frame_id, a.child_frame_id) == (b.header.frame_id, b.child_frame_id)
+            np.testing.assert_allclose(
+                [a.transform.translation.x, a.transform.translation.y,
+                 a.transform.translation.z, a.transform.rotation.x, a.transform.rotation.y,
+                 a.transform.rotation.z, a.transform.rotation.w],
+                [b.transform.translation.x, b.transform.translation.y,
+                 b.transform.translation.z, b.transform.rotation.x, b.transform.rotation.y,
+                 b.transform.rotation.z, b.transform.rotation.w], rtol=0, atol=1e-15)
+
+
+def test_a_template_stamps_every_transform_negative_seconds_too():
+    template = TransformsTemplate([('odom', 'base_link'), ('base_link', 'torso')])
+    template.stamp(-3, 4_000_000_000)
+    message = TYPESTORE.deserialize_cdr(bytes(template.buffer), TF)
+    assert [(t.header.stamp.sec, t.header.stamp.nanosec) for t in message.transforms] == [
+        (-3, 4_000_000_000)] * 2
+    assert [t.transform.rotation.w for t in message.transforms] == [1.0, 1.0]

@@ -139,7 +139,7 @@ class BagRun:
         progress = self._progress()
         if self.processor.model is not None:
             self._say_missing_wrenches()
-        report_diagnostics = self._report_diagnostics
+        report_diagnostics, next_report = self._report_diagnostics, -2**63
         joint_topic = self.topics['joint_states']
 
         def ordered():
@@ -148,7 +148,8 @@ class BagRun:
             for record in read_ahead(ordered) if self.options.jobs > 1 else ordered():
                 if tick is not None:
                     tick(record.log_ns)
-                report_diagnostics(record.log_ns)
+                if record.log_ns >= next_report:
+                    next_report = report_diagnostics(record.log_ns)
                 at(record.log_ns)
                 if self._pending_description is not None:
                     write(*self._pending_description[:1], record.log_ns,
@@ -200,8 +201,12 @@ class BagRun:
         self.events.joint_states += 1
         self.processor.on_joint_state(record.data, record.log_ns)
 
-    def _report_diagnostics(self, log_ns: int) -> None:
-        """Write the node's /diagnostics report every second of log time from the first record."""
+    def _report_diagnostics(self, log_ns: int) -> int:
+        """
+        Write the node's /diagnostics reports due at `log_ns`; return when the next one is.
+
+        A report every second of log time from the first record.
+        """
         if self._next_report is None:
             self.first_ns = log_ns
             self._next_report = log_ns + DIAGNOSTICS_PERIOD_NS
@@ -213,6 +218,7 @@ class BagRun:
                 snapshot, self._node_name, Time(sec=at // 1_000_000_000,
                                                 nanosec=at % 1_000_000_000))))
             self._next_report += DIAGNOSTICS_PERIOD_NS
+        return self._next_report
 
     def _odometry(self, record: Record) -> None:
         self.processor.on_odometry(record.data, record.log_ns)

@@ -46,15 +46,13 @@ class BagSink:
         self._writer = writer
         self._namespace, self._node_name = namespace, node_name
         self._connections: dict = {}
+        self.write = writer.put_at
+        """write(connection, log time, data): write a copy of `data` after what was sent before."""
 
     @property
     def log_ns(self) -> int:
         """Log time of the message being processed; outputs are written at it."""
         return self._writer.log_ns
-
-    def write(self, connection, log_ns: int, data) -> None:
-        """Write a message (a copy of `data`) after those sent before it."""
-        self._writer.put_at(connection, log_ns, data)
 
     def flush(self) -> None:
         """Write every held message."""

@@ -26,6 +26,11 @@ from wbk_ros.pipeline.events import ProcessorListener
 from wbk_ros.pipeline.result import UpdateResult
 from wbk_ros.wire.tf_template import TransformsTemplate
 
+try:
+    from wbk_ros.core._placements import relative_poses as compiled_relative_poses
+except ImportError:
+    compiled_relative_poses = None
+
 TF_TYPE = 'tf2_msgs/msg/TFMessage'
 NO_TIME = QosTime(sec=0, nsec=0)
 LATCHED = Qos(QosHistory.KEEP_LAST, 1, QosReliability.RELIABLE, QosDurability.TRANSIENT_LOCAL,
@@ -100,6 +105,10 @@ class TransformWriter(ProcessorListener):
                     k.frame_placement(child)))
             return
         poses = k.link_poses()
+        if compiled_relative_poses is not None:
+            compiled_relative_poses(poses, *self._rows, self._template.offsets[1:],
+                                    self._template.buffer)
+            return
         relative = relative_poses(poses[self._rows[0]], poses[self._rows[1]])
         for out, row in zip(self._template.values[1:], relative):
             out[:] = row

@@ -202,7 +202,12 @@ class ProcessWriter:
 
 
 def _serve(pipe, path: Path, storage_plugin, slabs: list) -> None:
-    """Run in the child: make the calls the parent sends, say each slab written, the close."""
+    """
+    Run in the child: make the calls the parent sends, say each slab written, the close.
+
+    A message is handed to rosbags as a view of its slab: both storages copy it at once (into
+    the MCAP chunk; sqlite3 binds it transient), before the slab is said written.
+    """
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     connections = []
     writer = Writer(path, version=Writer.VERSION_LATEST, storage_plugin=storage_plugin)
@@ -216,7 +221,7 @@ def _serve(pipe, path: Path, storage_plugin, slabs: list) -> None:
             elif request[0] == 'slab':
                 view = slabs[request[1]].buf
                 for index, log_ns, at, size in request[2]:
-                    write(connections[index], log_ns, bytes(view[at:at + size]))
+                    write(connections[index], log_ns, view[at:at + size])
                 pipe.send(('written', request[1]))
             elif request[0] == 'write':
                 for index, log_ns, data in request[1]:

@@ -3,7 +3,8 @@
  * SPDX-License-Identifier: Apache-2.0
  *
  * World poses [x y z qx qy qz qw] and twists of selected frames, and the centre of mass, in one
- * call each, from tables of Pinocchio's joint placements and joint velocities.
+ * call each, from tables of Pinocchio's joint placements and joint velocities; and poses of
+ * frames relative to each other, written into a message's bytes.
  *
  * Per-frame or per-step Python calls cost a microsecond each, more than the kinematics; these
  * loops do in one call what would otherwise take a dozen numpy calls per update, and read
@@ -12,6 +13,7 @@
 
 #include "_buffers.h"
 #include <math.h>
+#include <string.h>
 
 #define PLACEMENT_DOUBLES 12 /* rotation (3 x 3, column-major), then translation */
 #define POSE_DOUBLES 7
@@ -348,6 +350,91 @@ static PyObject *center_of_mass(PyObject *module, PyObject *const *args, Py_ssiz
     Py_RETURN_NONE;
 }
 
+/* out = parent^-1 * child for poses [x y z qx qy qz qw]: R_p^T (t_c - t_p), conj(q_p) q_c. */
+static void relative_pose(const double *parent, const double *child, double *out)
+{
+    const double ux = -parent[3], uy = -parent[4], uz = -parent[5], w = parent[6];
+    const double dx = child[0] - parent[0], dy = child[1] - parent[1], dz = child[2] - parent[2];
+    const double tx = 2.0 * (uy * dz - uz * dy), ty = 2.0 * (uz * dx - ux * dz),
+                 tz = 2.0 * (ux * dy - uy * dx);
+    const double bx = child[3], by = child[4], bz = child[5], bw = child[6];
+    out[0] = dx + w * tx + uy * tz - uz * ty;
+    out[1] = dy + w * ty + uz * tx - ux * tz;
+    out[2] = dz + w * tz + ux * ty - uy * tx;
+    out[3] = w * bx + bw * ux + uy * bz - uz * by;
+    out[4] = w * by + bw * uy + uz * bx - ux * bz;
+    out[5] = w * bz + bw * uz + ux * by - uy * bx;
+    out[6] = w * bw - ux * bx - uy * by - uz * bz;
+}
+
+/* Check rows and offsets, then write each child's pose in its parent's at its byte offset. */
+static int write_relative(const Py_buffer *poses, const Py_buffer *parents,
+                          const Py_buffer *children, const Py_buffer *offsets,
+                          const Py_buffer *out)
+{
+    const Py_ssize_t count = parents->len / (Py_ssize_t)sizeof(Py_ssize_t);
+    const Py_ssize_t rows = poses->len / (Py_ssize_t)(POSE_DOUBLES * sizeof(double));
+    const Py_ssize_t *parent_rows = parents->buf, *child_rows = children->buf;
+    const Py_ssize_t *at = offsets->buf;
+    const Py_ssize_t pose_bytes = POSE_DOUBLES * (Py_ssize_t)sizeof(double);
+    double pose[POSE_DOUBLES];
+
+    if (poses->len % pose_bytes != 0 || children->len != parents->len
+        || offsets->len != parents->len) {
+        PyErr_SetString(PyExc_ValueError,
+                        "poses: rows of 7 float64s; parents, children, offsets: one each");
+        return -1;
+    }
+    for (Py_ssize_t i = 0; i < count; ++i) {
+        if (parent_rows[i] < 0 || parent_rows[i] >= rows || child_rows[i] < 0
+            || child_rows[i] >= rows) {
+            PyErr_Format(PyExc_IndexError, "pose row not in a table of %zd", rows);
+            return -1;
+        }
+        if (at[i] < 0 || at[i] > out->len - pose_bytes) {
+            PyErr_Format(PyExc_IndexError, "offset %zd not in a buffer of %zd bytes", at[i],
+                         out->len);
+            return -1;
+        }
+    }
+    for (Py_ssize_t i = 0; i < count; ++i) {
+        relative_pose((const double *)poses->buf + POSE_DOUBLES * parent_rows[i],
+                      (const double *)poses->buf + POSE_DOUBLES * child_rows[i], pose);
+        memcpy((char *)out->buf + at[i], pose, sizeof pose);
+    }
+    return 0;
+}
+
+static PyObject *relative_poses(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    Py_buffer views[5];
+    static const char *const names[5] = {"poses", "parents", "children", "offsets", "out"};
+    static const Py_ssize_t sizes[5] = {sizeof(double), sizeof(Py_ssize_t), sizeof(Py_ssize_t),
+                                        sizeof(Py_ssize_t), 1};
+    int got = 0, status = -1;
+
+    (void)module;
+    if (nargs != 5) {
+        PyErr_SetString(PyExc_TypeError,
+                        "relative_poses(poses, parents, children, offsets, out) takes 5 arguments");
+        return NULL;
+    }
+    while (got < 5 && get_buffer(args[got], &views[got], sizes[got], got == 4,
+                                 names[got]) == 0) {
+        ++got;
+    }
+    if (got == 5) {
+        status = write_relative(&views[0], &views[1], &views[2], &views[3], &views[4]);
+    }
+    while (got > 0) {
+        PyBuffer_Release(&views[--got]);
+    }
+    if (status < 0) {
+        return NULL;
+    }
+    Py_RETURN_NONE;
+}
+
 static PyMethodDef methods[] = {
     {"compose_poses", (PyCFunction)(void (*)(void))compose_poses, METH_FASTCALL,
      "compose_poses(joints, parents, local, out): out[i] = pose of joints[parents[i]] * local[i].\n\n"
@@ -357,6 +444,10 @@ static PyMethodDef methods[] = {
      "out[i] = [linear, angular] of the frame local[i] on joint parents[i] in `frame`\n"
      "(int(pinocchio.ReferenceFrame)), as pinocchio.getFrameVelocity gives it; joints and\n"
      "velocities are the tables of every joint's world placement and twist in its frame."},
+    {"relative_poses", (PyCFunction)(void (*)(void))relative_poses, METH_FASTCALL,
+     "relative_poses(poses, parents, children, offsets, out): child in parent, into bytes.\n\n"
+     "For each i, poses[parents[i]]^-1 * poses[children[i]] as [x y z qx qy qz qw] float64s\n"
+     "at byte offsets[i] of the writable buffer out; poses rows [x y z qx qy qz qw]."},
     {"center_of_mass", (PyCFunction)(void (*)(void))center_of_mass, METH_FASTCALL,
      "center_of_mass(joints, velocities, masses, levers, out): CoM and its velocity.\n\n"
      "Joints 1.. of the tables (0 is the universe): joints rows [R, t] (world placements),\n"

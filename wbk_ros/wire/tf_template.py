@@ -12,7 +12,7 @@ from typing import Sequence
 
 import numpy as np
 
-from wbk_ros.wire.cdr import CdrWriter, STAMP
+from wbk_ros.wire.cdr import CdrWriter
 
 
 class TransformsTemplate:
@@ -30,10 +30,19 @@ class TransformsTemplate:
         self.buffer = writer.data
         """The message's bytes; send them as they are."""
         self.values = [np.frombuffer(self.buffer, '<f8', 7, start) for start in starts]
+        self.offsets = np.array(starts, dtype=np.intp)
+        """Where each transform's 7 values start in `buffer`."""
         for values in self.values:
             values[6] = 1.0
+        words = len(self.buffer) // 4
+        at = np.array(self._stamps, dtype=np.intp) // 4
+        self._sec = (np.frombuffer(self.buffer, '<i4', words), at)
+        self._nanosec = (np.frombuffer(self.buffer, '<u4', words), at + 1)
+        """The buffer as 4-byte words (every stamp is 4-aligned) and each stamp's word."""
 
     def stamp(self, sec: int, nanosec: int) -> None:
         """Stamp every transform's header."""
-        for at in self._stamps:
-            STAMP.pack_into(self.buffer, at, sec, nanosec)
+        words, at = self._sec
+        words[at] = sec
+        words, at = self._nanosec
+        words[at] = nanosec
