@@ -1,13 +1,16 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """wbk_bag on two cores (read ahead and written in processes of their own): the one-core bytes."""
+import fcntl
+from pathlib import Path
 import sqlite3
 
 from mcap.reader import make_reader
 import pytest
 from support.bag_files import read_bag
 from test_bag import run, talos_bag
-from wbk_ros.bag import writers
+from wbk_ros.bag import read_ahead, writers
+from wbk_ros.bag.records import Record
 from wbk_ros.bag.run import STORAGES
 
 
@@ -72,3 +75,15 @@ def test_the_writer_process_writes_every_message_in_order_through_small_slabs(
                              make_reader(stream).iter_messages(log_time_order=False)]
     expected = [*held, (2000, b'the last, held at close')]
     assert written[writers.ProcessWriter] == written[writers.LocalWriter] == expected
+
+
+def test_the_read_ahead_pipe_holds_a_batch_where_the_system_allows(monkeypatch):
+    seen = []
+    widen = read_ahead._widen
+    monkeypatch.setattr(read_ahead, '_widen', lambda pipe: (widen(pipe), seen.append(
+        fcntl.fcntl(pipe.fileno(), fcntl.F_GETPIPE_SZ))))
+    records = [Record('/joint_states', 'sensor_msgs/msg/JointState', i, bytes(900))
+               for i in range(3 * read_ahead.BATCH)]
+    assert list(read_ahead.read_ahead(lambda: iter(records))) == records
+    allowed = int(Path('/proc/sys/fs/pipe-max-size').read_text())
+    assert seen == [max(min(read_ahead.PIPE_BYTES, allowed), 65536)]

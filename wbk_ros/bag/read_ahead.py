@@ -5,12 +5,14 @@ Where the input bag is read: here, or ahead of the pipeline in a process of its 
 
 Decompressing chunks and parsing their records is Python work of its own. With the cores for
 it (`--jobs` 3 and more, or 2 beside the pipeline and the writer) a child process reads the
-bag and puts it in order, and sends the records in batches through a pipe; a pipe holds a
-batch or two, so the child runs only a little ahead and memory stays flat. The parent yields
+bag and puts it in order, and sends the records in batches through a pipe widened to hold a
+batch or two (PIPE_BYTES): the child writes a whole batch without waiting for the parent to
+read, yet runs only a little ahead, and memory stays flat. The parent yields
 the same records in the same order, logs what the reading logged, and raises the damage the
 child met where the child met it, after every record read before it.
 """
 
+import fcntl
 import logging
 import multiprocessing
 import signal
@@ -21,6 +23,11 @@ from wbk_ros.bag.records import BagDamage, Record
 BATCH = 512
 """Records per message through the pipe: large enough that pickling costs little per record."""
 LOGGER = 'wbk_bag'
+PIPE_BYTES = 1 << 20
+"""The pipe's capacity asked for (Linux's default limit for a user): two batches of a humanoid's
+records. With the default 64 KiB a batch crossed in pieces, and the parent waited for the child
+to be scheduled between them: a tenth of a 60 s bag's run, on two cores shared with the
+writer."""
 
 
 class _PipeHandler(logging.Handler):
@@ -38,6 +45,7 @@ def read_ahead(records: Callable[[], Iterator[Record]]) -> Iterator[Record]:
     """Yield what `records()` yields, run in a child process; BagDamage where it stopped."""
     context = multiprocessing.get_context('fork')
     pipe, child = context.Pipe(duplex=False)
+    _widen(pipe)
     process = context.Process(target=_serve, args=(child, records), daemon=True)
     process.start()
     child.close()
@@ -60,6 +68,14 @@ def read_ahead(records: Callable[[], Iterator[Record]]) -> Iterator[Record]:
         if process.is_alive():
             process.terminate()
         process.join()
+
+
+def _widen(pipe) -> None:
+    """Ask for a pipe of PIPE_BYTES; where the system allows less, keep what it has."""
+    try:
+        fcntl.fcntl(pipe.fileno(), fcntl.F_SETPIPE_SZ, PIPE_BYTES)
+    except (AttributeError, OSError):
+        pass
 
 
 def _serve(pipe, records: Callable[[], Iterator[Record]]) -> None:
