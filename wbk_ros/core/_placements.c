@@ -76,16 +76,12 @@ static void compose(const double *restrict a, const double *restrict b, double *
     out[11] += a[11];
 }
 
-/* Tell whether a placement is the identity (a link frame on its joint's origin). */
+/* Tell whether a placement is, bit for bit, the identity (a link frame on its joint's origin;
+ * a -0.0 is composed as any other placement). */
 static int is_identity(const double *m)
 {
     static const double identity[PLACEMENT_DOUBLES] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
-    for (int i = 0; i < PLACEMENT_DOUBLES; ++i) {
-        if (m[i] != identity[i]) {
-            return 0;
-        }
-    }
-    return 1;
+    return memcmp(m, identity, sizeof identity) == 0;
 }
 
 /* Check that `rows` of `doubles` float64s fill `view` exactly; set an error otherwise. */
