@@ -237,20 +237,21 @@ def test_without_the_compiled_path_pinocchio_gives_the_same_twists(talos, monkey
     np.testing.assert_allclose(plain, compiled, rtol=0, atol=1e-13)
 
 
+def twist_arguments(velocities=(3, 6), parents=(0,), out=(1, 6), frame=1,
+                    parent_type=np.intp) -> tuple:
+    """Arguments of frame_twists on a 3-joint table, one of them changed."""
+    return (np.zeros((3, 12)), np.zeros(velocities), np.array(parents, parent_type),
+            np.zeros((1, 12)), np.empty(out), frame)
+
+
 @compiled
 @pytest.mark.parametrize('arguments, error', [
-    ((np.zeros((3, 12)), np.zeros((3, 6)), np.array([3], np.intp), np.zeros((1, 12)), 1,
-      np.empty((1, 6))), IndexError),
-    ((np.zeros((3, 12)), np.zeros((2, 6)), np.array([0], np.intp), np.zeros((1, 12)), 1,
-      np.empty((1, 6))), ValueError),
-    ((np.zeros((3, 12)), np.zeros((3, 6)), np.array([0], np.intp), np.zeros((1, 12)), 3,
-      np.empty((1, 6))), ValueError),
-    ((np.zeros((3, 12)), np.zeros((3, 6)), np.array([0], np.intp), np.zeros((1, 12)), 1,
-      np.empty((2, 6))), ValueError),
-    ((np.zeros((3, 12)), np.zeros((3, 6)), np.array([0], np.int32), np.zeros((1, 12)), 1,
-      np.empty((1, 6))), TypeError),
-    ((np.zeros((3, 12)), np.zeros((3, 6)), np.array([0], np.intp), np.zeros((1, 12)), 'x',
-      np.empty((1, 6))), TypeError),
+    (twist_arguments(parents=(3,)), IndexError),
+    (twist_arguments(velocities=(2, 6)), ValueError),
+    (twist_arguments(frame=3), ValueError),
+    (twist_arguments(out=(2, 6)), ValueError),
+    (twist_arguments(parent_type=np.int32), TypeError),
+    (twist_arguments(frame='x'), TypeError),
 ])
 def test_wrong_twist_buffers_are_refused_not_read_past(arguments, error):
     with pytest.raises(error):

@@ -2,7 +2,7 @@
  * Copyright 2026 wbk_ros developers
  * SPDX-License-Identifier: Apache-2.0
  *
- * The buffer check the compiled helpers share: a C-contiguous buffer of the item size asked.
+ * The buffer checks the compiled helpers share: C-contiguous buffers of the item sizes asked.
  */
 
 #ifndef WBK_ROS_CORE_BUFFERS_H
@@ -26,6 +26,40 @@ static int get_buffer(PyObject *object, Py_buffer *view, Py_ssize_t itemsize, in
         return -1;
     }
     return 0;
+}
+
+/* Get args[i] as buffers of sizes[i]-byte items for i < n, those from `writable` on writable;
+ * an args[i] that is None (where nullable[i]) gets a view with no object. On failure release
+ * what was got and return -1 with the error set. */
+static inline int get_buffers(PyObject *const *args, Py_ssize_t n, Py_buffer *views,
+                              const Py_ssize_t *sizes, const char *const *names,
+                              Py_ssize_t writable, const int *nullable)
+{
+    for (Py_ssize_t i = 0; i < n; ++i) {
+        if (nullable != NULL && nullable[i] && args[i] == Py_None) {
+            views[i].obj = NULL;
+            continue;
+        }
+        if (get_buffer(args[i], &views[i], sizes[i], i >= writable, names[i]) < 0) {
+            while (i > 0) {
+                if (views[--i].obj != NULL) {
+                    PyBuffer_Release(&views[i]);
+                }
+            }
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* Release the buffers get_buffers got. */
+static inline void release_buffers(Py_buffer *views, Py_ssize_t n)
+{
+    for (Py_ssize_t i = 0; i < n; ++i) {
+        if (views[i].obj != NULL) {
+            PyBuffer_Release(&views[i]);
+        }
+    }
 }
 
 #endif

@@ -95,21 +95,19 @@ static int check_rows(const Py_buffer *view, Py_ssize_t rows, Py_ssize_t doubles
     return 0;
 }
 
-/* Check parent ids against the joint table, then write each frame's world pose. */
-static int write_poses(const Py_buffer *joints, const Py_buffer *parents,
-                         const Py_buffer *local, const Py_buffer *out)
+/* Check a joint table, the frames on it (parent joint ids, placements in them) and `out`, of
+ * `out_doubles` per frame; return how many frames, or -1 with an error set. */
+static Py_ssize_t check_frames(const Py_buffer *joints, const Py_buffer *parents,
+                               const Py_buffer *local, const Py_buffer *out,
+                               Py_ssize_t out_doubles)
 {
     const Py_ssize_t count = parents->len / (Py_ssize_t)sizeof(Py_ssize_t);
     const Py_ssize_t rows = joints->len / (Py_ssize_t)(PLACEMENT_DOUBLES * sizeof(double));
     const Py_ssize_t *parent_ids = parents->buf;
-    double placement[PLACEMENT_DOUBLES];
 
-    if (joints->len % (Py_ssize_t)(PLACEMENT_DOUBLES * sizeof(double)) != 0) {
-        PyErr_SetString(PyExc_ValueError, "joints: rows of 12 float64s needed");
-        return -1;
-    }
-    if (check_rows(local, count, PLACEMENT_DOUBLES, "local") < 0
-        || check_rows(out, count, POSE_DOUBLES, "out") < 0) {
+    if (check_rows(joints, rows, PLACEMENT_DOUBLES, "joints") < 0
+        || check_rows(local, count, PLACEMENT_DOUBLES, "local") < 0
+        || check_rows(out, count, out_doubles, "out") < 0) {
         return -1;
     }
     for (Py_ssize_t i = 0; i < count; ++i) {
@@ -118,6 +116,20 @@ static int write_poses(const Py_buffer *joints, const Py_buffer *parents,
                          rows);
             return -1;
         }
+    }
+    return count;
+}
+
+/* Check the buffers, then write each frame's world pose. */
+static int write_poses(const Py_buffer *joints, const Py_buffer *parents,
+                       const Py_buffer *local, const Py_buffer *out)
+{
+    const Py_ssize_t count = check_frames(joints, parents, local, out, POSE_DOUBLES);
+    const Py_ssize_t *parent_ids = parents->buf;
+    double placement[PLACEMENT_DOUBLES];
+
+    if (count < 0) {
+        return -1;
     }
     for (Py_ssize_t i = 0; i < count; ++i) {
         double *pose = (double *)out->buf + POSE_DOUBLES * i;
@@ -142,7 +154,7 @@ static PyObject *compose_poses(PyObject *module, PyObject *const *args, Py_ssize
     static const char *const names[4] = {"joints", "parents", "local", "out"};
     static const Py_ssize_t sizes[4] = {sizeof(double), sizeof(Py_ssize_t), sizeof(double),
                                         sizeof(double)};
-    int got = 0, status = -1;
+    int status;
 
     (void)module;
     if (nargs != 4) {
@@ -150,16 +162,11 @@ static PyObject *compose_poses(PyObject *module, PyObject *const *args, Py_ssize
                         "compose_poses(joints, parents, local, out) takes 4 arguments");
         return NULL;
     }
-    while (got < 4 && get_buffer(args[got], &views[got], sizes[got], got == 3,
-                                 names[got]) == 0) {
-        ++got;
+    if (get_buffers(args, 4, views, sizes, names, 3, NULL) < 0) {
+        return NULL;
     }
-    if (got == 4) {
-        status = write_poses(&views[0], &views[1], &views[2], &views[3]);
-    }
-    while (got > 0) {
-        PyBuffer_Release(&views[--got]);
-    }
+    status = write_poses(&views[0], &views[1], &views[2], &views[3]);
+    release_buffers(views, 4);
     if (status < 0) {
         return NULL;
     }
@@ -182,26 +189,16 @@ static int write_twists(const Py_buffer *joints, const Py_buffer *velocities,
                         const Py_buffer *parents, const Py_buffer *local, int frame,
                         const Py_buffer *out)
 {
-    const Py_ssize_t count = parents->len / (Py_ssize_t)sizeof(Py_ssize_t);
+    const Py_ssize_t count = check_frames(joints, parents, local, out, MOTION_DOUBLES);
     const Py_ssize_t rows = joints->len / (Py_ssize_t)(PLACEMENT_DOUBLES * sizeof(double));
     const Py_ssize_t *parent_ids = parents->buf;
 
+    if (count < 0 || check_rows(velocities, rows, MOTION_DOUBLES, "velocities") < 0) {
+        return -1;
+    }
     if (frame != WORLD && frame != LOCAL && frame != LOCAL_WORLD_ALIGNED) {
         PyErr_Format(PyExc_ValueError, "frame: %d is no pinocchio.ReferenceFrame", frame);
         return -1;
-    }
-    if (check_rows(joints, rows, PLACEMENT_DOUBLES, "joints") < 0
-        || check_rows(velocities, rows, MOTION_DOUBLES, "velocities") < 0
-        || check_rows(local, count, PLACEMENT_DOUBLES, "local") < 0
-        || check_rows(out, count, MOTION_DOUBLES, "out") < 0) {
-        return -1;
-    }
-    for (Py_ssize_t i = 0; i < count; ++i) {
-        if (parent_ids[i] < 0 || parent_ids[i] >= rows) {
-            PyErr_Format(PyExc_IndexError, "joint id %zd not in a table of %zd", parent_ids[i],
-                         rows);
-            return -1;
-        }
     }
     for (Py_ssize_t i = 0; i < count; ++i) {
         const double *m = (const double *)joints->buf + PLACEMENT_DOUBLES * parent_ids[i];
@@ -236,28 +233,23 @@ static PyObject *frame_twists(PyObject *module, PyObject *const *args, Py_ssize_
     static const char *const names[5] = {"joints", "velocities", "parents", "local", "out"};
     static const Py_ssize_t sizes[5] = {sizeof(double), sizeof(double), sizeof(Py_ssize_t),
                                         sizeof(double), sizeof(double)};
-    int got = 0, status = -1, frame;
+    int status, frame;
 
     (void)module;
     if (nargs != 6) {
         PyErr_SetString(PyExc_TypeError, "frame_twists(joints, velocities, parents, local, "
-                                         "frame, out) takes 6 arguments");
+                                         "out, frame) takes 6 arguments");
         return NULL;
     }
-    frame = (int)PyLong_AsLong(args[4]);
+    frame = (int)PyLong_AsLong(args[5]);
     if (frame == -1 && PyErr_Occurred()) {
         return NULL;
     }
-    while (got < 5 && get_buffer(args[got < 4 ? got : 5], &views[got], sizes[got], got == 4,
-                                 names[got]) == 0) {
-        ++got;
+    if (get_buffers(args, 5, views, sizes, names, 4, NULL) < 0) {
+        return NULL;
     }
-    if (got == 5) {
-        status = write_twists(&views[0], &views[1], &views[2], &views[3], frame, &views[4]);
-    }
-    while (got > 0) {
-        PyBuffer_Release(&views[--got]);
-    }
+    status = write_twists(&views[0], &views[1], &views[2], &views[3], frame, &views[4]);
+    release_buffers(views, 5);
     if (status < 0) {
         return NULL;
     }
@@ -311,8 +303,10 @@ static PyObject *center_of_mass(PyObject *module, PyObject *const *args, Py_ssiz
 {
     Py_buffer views[5];
     static const char *const names[5] = {"joints", "velocities", "masses", "levers", "out"};
-    int got = 0, status = -1;
-    const int with_velocity = nargs == 5 && args[1] != Py_None;
+    static const Py_ssize_t sizes[5] = {sizeof(double), sizeof(double), sizeof(double),
+                                        sizeof(double), sizeof(double)};
+    static const int nullable[5] = {0, 1, 0, 0, 0};
+    int status;
 
     (void)module;
     if (nargs != 5) {
@@ -320,26 +314,12 @@ static PyObject *center_of_mass(PyObject *module, PyObject *const *args, Py_ssiz
                                          "out) takes 5 arguments");
         return NULL;
     }
-    while (got < 5) {
-        if (got == 1 && !with_velocity) {
-            views[got++].obj = NULL;
-            continue;
-        }
-        if (get_buffer(args[got], &views[got], sizeof(double), got == 4, names[got]) < 0) {
-            break;
-        }
-        ++got;
+    if (get_buffers(args, 5, views, sizes, names, 4, nullable) < 0) {
+        return NULL;
     }
-    if (got == 5) {
-        status = sum_com(&views[0], with_velocity ? &views[1] : NULL, &views[2], &views[3],
-                         &views[4]);
-    }
-    while (got > 0) {
-        --got;
-        if (views[got].obj != NULL) {
-            PyBuffer_Release(&views[got]);
-        }
-    }
+    status = sum_com(&views[0], views[1].obj != NULL ? &views[1] : NULL, &views[2], &views[3],
+                     &views[4]);
+    release_buffers(views, 5);
     if (status < 0) {
         return NULL;
     }
@@ -407,7 +387,7 @@ static PyObject *relative_poses(PyObject *module, PyObject *const *args, Py_ssiz
     static const char *const names[5] = {"poses", "parents", "children", "offsets", "out"};
     static const Py_ssize_t sizes[5] = {sizeof(double), sizeof(Py_ssize_t), sizeof(Py_ssize_t),
                                         sizeof(Py_ssize_t), 1};
-    int got = 0, status = -1;
+    int status;
 
     (void)module;
     if (nargs != 5) {
@@ -415,16 +395,11 @@ static PyObject *relative_poses(PyObject *module, PyObject *const *args, Py_ssiz
                         "relative_poses(poses, parents, children, offsets, out) takes 5 arguments");
         return NULL;
     }
-    while (got < 5 && get_buffer(args[got], &views[got], sizes[got], got == 4,
-                                 names[got]) == 0) {
-        ++got;
+    if (get_buffers(args, 5, views, sizes, names, 4, NULL) < 0) {
+        return NULL;
     }
-    if (got == 5) {
-        status = write_relative(&views[0], &views[1], &views[2], &views[3], &views[4]);
-    }
-    while (got > 0) {
-        PyBuffer_Release(&views[--got]);
-    }
+    status = write_relative(&views[0], &views[1], &views[2], &views[3], &views[4]);
+    release_buffers(views, 5);
     if (status < 0) {
         return NULL;
     }
@@ -436,7 +411,7 @@ static PyMethodDef methods[] = {
      "compose_poses(joints, parents, local, out): out[i] = pose of joints[parents[i]] * local[i].\n\n"
      "joints, local: float64 rows [R column-major, t]; parents: intp; out: (len(parents), 7)."},
     {"frame_twists", (PyCFunction)(void (*)(void))frame_twists, METH_FASTCALL,
-     "frame_twists(joints, velocities, parents, local, frame, out): frames' twists.\n\n"
+     "frame_twists(joints, velocities, parents, local, out, frame): frames' twists.\n\n"
      "out[i] = [linear, angular] of the frame local[i] on joint parents[i] in `frame`\n"
      "(int(pinocchio.ReferenceFrame)), as pinocchio.getFrameVelocity gives it; joints and\n"
      "velocities are the tables of every joint's world placement and twist in its frame."},

@@ -49,7 +49,7 @@ class FrameVelocityReader:
     def read(self, out: np.ndarray) -> None:
         """Write each frame's twist at the last pass with v into the (n, 6) `out`."""
         if self._tables is not None:
-            frame_twists(*self._tables, self._parents, self._local, self._code, out)
+            frame_twists(*self._tables, self._parents, self._local, out, self._code)
             return
         model, data, frame = self._model, self._data, self._frame
         for frame_id, twist in zip(self._ids, out):
