@@ -76,6 +76,7 @@ class WholeBodyKinematics:
             model.pin_model, self.data, [model.frame_id(name, 'link') for name in self.link_names])
         """Reads the selected links' world poses from the last update's joint placements."""
         self._task_poses = FramePoseReader(model.pin_model, self.data, self.task_ids)
+        self._contact_poses = FramePoseReader(model.pin_model, self.data, self.contact_ids)
         self._com_reader = CenterOfMassReader(model.pin_model, self.data)
         self._contact_twists = FrameVelocityReader(model.pin_model, self.data, self.contact_ids,
                                                    self.reference_frame)
@@ -314,6 +315,10 @@ class WholeBodyKinematics:
         return np.array([pin.getFrameVelocity(model, data, frame_id, LWA).linear
                          for frame_id in self.contact_ids]).reshape(-1, 3)
 
+    def contact_positions(self) -> np.ndarray:
+        """(n, 3) world positions of the contact frames' origins (a copy)."""
+        return self._contact_poses.read()[:, :3].copy()
+
     def frame_placement(self, frame_id: int) -> pin.SE3:
         """World placement `world_M_frame` of the frame with Pinocchio index `frame_id`."""
         if FRAME_PLACEMENTS not in self._cache:
@@ -454,9 +459,7 @@ class Kinematics:
 
     def contact_positions(self) -> np.ndarray:
         """(n, 3) world positions of the contact frames' origins (a copy)."""
-        owner = self._check()
-        return np.array([owner.frame_placement(i).translation
-                         for i in owner.contact_ids]).reshape(-1, 3)
+        return self._check().contact_positions()
 
     def contact_world_velocities(self) -> np.ndarray:
         """(n, 3) world linear velocities of the contact frames' origins."""
