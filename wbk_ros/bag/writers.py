@@ -17,13 +17,13 @@ from pathlib import Path
 import shutil
 import signal
 
-from rosbags.rosbag2 import Writer
 from rosbags.typesys import TypesysError
 
+from wbk_ros.bag.mcap_storage import BagWriter
 from wbk_ros.bag.sink import TYPESTORE, UNKNOWN_HASH
 
 
-def add_connection(writer: Writer, topic: str, msgtype: str, definition: str, qos: tuple):
+def add_connection(writer: BagWriter, topic: str, msgtype: str, definition: str, qos: tuple):
     """Add a connection: rosbags' typestore definition, else the input's `definition`."""
     try:
         return writer.add_connection(topic, msgtype, typestore=TYPESTORE,
@@ -43,7 +43,8 @@ class LocalWriter:
     """
 
     def __init__(self, path: Path, storage_plugin):
-        self._writer = Writer(path, version=Writer.VERSION_LATEST, storage_plugin=storage_plugin)
+        self._writer = BagWriter(path, version=BagWriter.VERSION_LATEST,
+                                 storage_plugin=storage_plugin)
         self._writer.open()
         self.log_ns = 0
         """The log time `put` writes at."""
@@ -210,7 +211,7 @@ def _serve(pipe, path: Path, storage_plugin, slabs: list) -> None:
     """
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     connections = []
-    writer = Writer(path, version=Writer.VERSION_LATEST, storage_plugin=storage_plugin)
+    writer = BagWriter(path, version=BagWriter.VERSION_LATEST, storage_plugin=storage_plugin)
     try:
         writer.open()
         write = writer.write
