@@ -69,17 +69,24 @@ def test_a_file_that_ends_cleanly_after_its_last_chunk_is_no_damage(tmp_path, me
 
 
 def cuts(data: bytes) -> list:
-    """Every record boundary, and a cut inside every record (a byte in, and the last missing)."""
-    points = set()
-    for at, _, size in records(data):
-        points.update((at, at + size // 2))
+    """
+    Cut at and inside the first two and the last record of every kind, and near the end.
+
+    A chunk cut is the same cut wherever the chunk falls; the end loses one byte and four.
+    """
+    points, kinds = set(), {}
+    for record in records(data):
+        kinds.setdefault(record[1], []).append(record)
+    for every in kinds.values():
+        for at, _, size in every[:2] + every[-1:]:
+            points.update((at, at + size // 2))
     points.update((len(data) - 1, len(data) - 4))
     return sorted(p for p in points if 0 < p < len(data))
 
 
 @pytest.mark.slow
-def test_a_cut_anywhere_exits_0_or_2_in_one_line_with_a_valid_output(tmp_path, messages,
-                                                                     capsys):
+def test_a_cut_in_any_kind_of_record_exits_0_or_2_in_one_line_with_a_valid_output(
+        tmp_path, messages, capsys):
     data = write_mcap(tmp_path / 'whole.mcap', messages[:300], URDF,
                       chunk_size=64 << 10).read_bytes()
     clean = data_end(data)

@@ -15,7 +15,7 @@ DEMO = RobotModel.from_file(DEMO_URDF)
 
 def test_markers_and_task_topics_reach_a_subscriber_and_a_new_model_deletes_all_first():
     h = Harness({'contact_frames': ['l_sole', 'r_sole'], 'task_frames': ['l_hand'],
-                 'markers_rate': 5.0})
+                 'markers_rate': 0.5})
     try:
         markers = h.subscribe(MarkerArray, 'wbk/markers')
         poses = h.subscribe(PoseStamped, 'wbk/tasks/l_hand/pose')

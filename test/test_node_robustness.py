@@ -187,22 +187,27 @@ def chain_urdf(links: int) -> str:
     return '\n'.join(body + ['</robot>'])
 
 
+CHAIN = 150
+"""Links of the larger model: six times the demo robot's."""
+
+
 @pytest.mark.slow
 def test_descriptions_replaced_by_a_larger_model_and_bad_ones_refused():
     h = Harness({})
     try:
         h.pub_description.publish(String(data=DEMO_URDF.read_text()))
         assert h.spin_until(lambda: h.received['names'])
-        h.pub_description.publish(String(data=chain_urdf(500)))
-        # Pinocchio's Data for a 500-joint chain takes seconds to allocate (nv x nv blocks).
-        assert h.spin_until(lambda: len(h.received['names']) == 2, timeout=60)
-        assert h.node.model.nv == 6 + 499
-        joints = joint_state([f'j{i}' for i in range(1, 500)], [0.1] * 499, [0.0] * 499)
+        h.pub_description.publish(String(data=chain_urdf(CHAIN)))
+        # Pinocchio's Data holds nv x nv x nv tensors: 500 joints would take 8 GB and 19 s.
+        assert h.spin_until(lambda: len(h.received['names']) == 2, timeout=30)
+        assert h.node.model.nv == 6 + CHAIN - 1
+        joints = joint_state([f'j{i}' for i in range(1, CHAIN)], [0.1] * (CHAIN - 1),
+                             [0.0] * (CHAIN - 1))
         poses = h.send(odometry([0, 0, 0, 0, 0, 0, 1], [0] * 6, 'l0'), joints)
-        assert len(poses.poses) == 500
+        assert len(poses.poses) == CHAIN
         tip = poses.poses[-1].position
         expected = sum(0.01 * np.array([math.sin(0.1 * k), 0, math.cos(0.1 * k)])
-                       for k in range(0, 499))
+                       for k in range(0, CHAIN - 1))
         assert [tip.x, tip.y, tip.z] == pytest.approx(expected, abs=1e-9)
         bad = {
             'oversized': '<robot name="big"><link name="a"/>' + ' ' * (11 << 20) + '</robot>',

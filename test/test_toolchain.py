@@ -141,26 +141,19 @@ def test_colcon_install_is_found_the_way_ros2_run_finds_it(workspace):
     assert refused.returncode == 1 and '"reference_frame"' in refused.stderr
 
 
-def test_colcon_test_and_test_result(workspace):
-    result = colcon(workspace, 'test', '--packages-select', 'wbk_ros',
-                    '--pytest-args', '-k', 'test_pipeline_topic_names or test_model')
-    assert result.returncode == 0, result.stdout + result.stderr
-    summary = colcon(workspace, 'test-result', '--test-result-base', 'build/wbk_ros')
-    assert summary.returncode == 0, summary.stdout
-    tests = int(re.search(r'(\d+) tests, 0 errors, 0 failures', summary.stdout).group(1))
-    assert tests >= 20
-
-
-def test_colcon_test_result_catches_a_failing_test(workspace, tmp_path):
+def test_colcon_test_result_counts_the_tests_and_catches_a_failing_one(workspace, tmp_path):
     failing = workspace / 'src' / 'wbk_ros' / 'test' / 'test_zz_failing.py'
     failing.write_text('def test_zz_fails():\n    assert 1 == 2\n')
     try:
         colcon(workspace, 'test', '--packages-select', 'wbk_ros', '--test-result-base',
-               str(tmp_path), '--pytest-args', '-k', 'test_zz_fails')
+               str(tmp_path), '--pytest-args', '-k',
+               'test_pipeline_topic_names or test_model or test_zz_fails')
         summary = colcon(workspace, 'test-result', '--test-result-base', str(tmp_path))
-        assert summary.returncode != 0 and '1 failure' in summary.stdout
     finally:
         failing.unlink()
+    assert summary.returncode != 0, summary.stdout
+    tests = int(re.search(r'(\d+) tests, 0 errors, 1 failure', summary.stdout).group(1))
+    assert tests >= 21
 
 
 class RunningNode:
