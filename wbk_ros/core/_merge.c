@@ -12,6 +12,7 @@
 
 #include "_buffers.h"
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #define STACK_VALUES 256
@@ -252,6 +253,179 @@ static PyObject *joints(PyObject *module, PyObject *const *args, Py_ssize_t narg
     return status < 0 ? NULL : PyLong_FromLong(status);
 }
 
+/* A JointState laid out as a known one: where its parts lie (byte offsets and the count of
+ * each array), as the reader found them in the last message of its name list. */
+enum { SIZE, NAMES_AT, POSITIONS_COUNT_AT, VELOCITIES_COUNT_AT, COUNT, POSITIONS_AT,
+       VELOCITIES_AT, LAYOUT_FIELDS };
+
+#define STAMP_AT 4
+#define FRAME_ID_AT 12
+
+static uint32_t uint32_at(const unsigned char *bytes, Py_ssize_t at)
+{
+    uint32_t value;
+    memcpy(&value, bytes + at, sizeof value);
+    return value;
+}
+
+/* The name list of a known layout: its bytes as they last came, a mask that is 0 at its
+ * alignment padding (publishers leave those bytes unset) and its bytes with the padding 0. */
+typedef struct {
+    const unsigned char *raw, *mask, *known;
+    Py_ssize_t size;
+} NameBytes;
+
+static int read_names(PyObject *tuple, NameBytes *names)
+{
+    PyObject *parts[3];
+    if (!PyTuple_CheckExact(tuple) || PyTuple_GET_SIZE(tuple) != 3) {
+        PyErr_SetString(PyExc_TypeError, "names: a tuple (raw, mask, known) of bytes");
+        return -1;
+    }
+    for (Py_ssize_t i = 0; i < 3; ++i) {
+        parts[i] = PyTuple_GET_ITEM(tuple, i);
+        if (!PyBytes_CheckExact(parts[i])
+            || PyBytes_GET_SIZE(parts[i]) != PyBytes_GET_SIZE(parts[0])) {
+            PyErr_SetString(PyExc_TypeError, "names: bytes of one length");
+            return -1;
+        }
+    }
+    names->raw = (const unsigned char *)PyBytes_AS_STRING(parts[0]);
+    names->mask = (const unsigned char *)PyBytes_AS_STRING(parts[1]);
+    names->known = (const unsigned char *)PyBytes_AS_STRING(parts[2]);
+    names->size = PyBytes_GET_SIZE(parts[0]);
+    return 0;
+}
+
+/* Tell whether the name list at `bytes` is the known one, every byte but padding compared. */
+static int same_names(const unsigned char *bytes, const NameBytes *names)
+{
+    if (memcmp(bytes, names->raw, (size_t)names->size) == 0) {
+        return 1;
+    }
+    for (Py_ssize_t i = 0; i < names->size; ++i) {
+        if ((bytes[i] & names->mask[i]) != names->known[i]) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* Tell whether `bytes` (of the layout's size) hold their parts where the layout has them and
+ * the known name list at its place: the same message shape, so the same offsets. */
+static int laid_out_as(const unsigned char *bytes, const Py_ssize_t *layout,
+                       const NameBytes *names)
+{
+    const Py_ssize_t size = layout[SIZE], count = layout[COUNT];
+    if (size < FRAME_ID_AT + 4 || bytes[0] != 0x00 || bytes[1] != 0x01) {
+        return 0;
+    }
+    const Py_ssize_t frame_end = FRAME_ID_AT + 4 + (Py_ssize_t)uint32_at(bytes, FRAME_ID_AT);
+    const Py_ssize_t names_at = frame_end + ((4 - (frame_end - 4) % 4) % 4);
+    return (names_at == layout[NAMES_AT] && names_at + names->size <= size
+            && layout[POSITIONS_COUNT_AT] + 4 <= size && layout[VELOCITIES_COUNT_AT] + 4 <= size
+            && uint32_at(bytes, layout[POSITIONS_COUNT_AT]) == (uint32_t)count
+            && uint32_at(bytes, layout[VELOCITIES_COUNT_AT]) == (uint32_t)count
+            && layout[POSITIONS_AT] + 8 * count <= size
+            && layout[VELOCITIES_AT] + 8 * count <= size
+            && same_names(bytes + names_at, names));
+}
+
+static int read_layout(PyObject *tuple, Py_ssize_t *layout)
+{
+    if (!PyTuple_CheckExact(tuple) || PyTuple_GET_SIZE(tuple) != LAYOUT_FIELDS) {
+        PyErr_SetString(PyExc_TypeError, "layout: a tuple of 7 offsets and counts");
+        return -1;
+    }
+    for (Py_ssize_t i = 0; i < LAYOUT_FIELDS; ++i) {
+        layout[i] = PyLong_AsSsize_t(PyTuple_GET_ITEM(tuple, i));
+        if (layout[i] < 0) {
+            if (!PyErr_Occurred()) {
+                PyErr_SetString(PyExc_ValueError, "layout: offsets and counts are not negative");
+            }
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* Merge a joint state of the known layout whose stamp is not zero nor before `last_ns`;
+ * 1 where it is taken (stamp written), 0 where the caller must read it the long way, or -1. */
+static int take_repeat(const Py_buffer *data, const Py_ssize_t *layout, const NameBytes *names,
+                       const Maps *maps, Py_buffer *q, Py_buffer *v, double limit,
+                       long long last_ns, int32_t *sec, uint32_t *nanosec, long long *stamp_ns)
+{
+    const unsigned char *bytes = data->buf;
+    if (data->len != layout[SIZE] || !laid_out_as(bytes, layout, names)) {
+        return 0;
+    }
+    memcpy(sec, bytes + STAMP_AT, sizeof *sec);
+    memcpy(nanosec, bytes + STAMP_AT + 4, sizeof *nanosec);
+    *stamp_ns = (long long)*sec * 1000000000LL + (long long)*nanosec;
+    if (*stamp_ns == 0 || *stamp_ns < last_ns) {
+        return 0;
+    }
+    Numbers positions = {.is_view = 1, .count = layout[COUNT]};
+    Numbers velocities = {.is_view = 1, .count = layout[COUNT]};
+    positions.view.buf = (void *)(bytes + layout[POSITIONS_AT]);
+    velocities.view.buf = (void *)(bytes + layout[VELOCITIES_AT]);
+    const int status = merge(&positions, &velocities, maps, q, v, limit);
+    return status < 0 ? -1 : status == MERGED;
+}
+
+static PyObject *repeat(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    Py_ssize_t layout[LAYOUT_FIELDS];
+    Py_buffer data, q, v;
+    Maps maps;
+    int32_t sec;
+    uint32_t nanosec;
+    long long stamp_ns;
+    int taken = -1;
+
+    (void)module;
+    if (nargs != 13) {
+        PyErr_SetString(PyExc_TypeError,
+                        "repeat(layout, names, scalar_from, scalar_to, cos_from, cos_to, v_from, "
+                        "v_to, q, v, limit, data, last_ns) takes 13 arguments");
+        return NULL;
+    }
+    if (read_layout(args[0], layout) < 0) {
+        return NULL;
+    }
+    NameBytes names;
+    if (read_names(args[1], &names) < 0) {
+        return NULL;
+    }
+    const double limit = PyFloat_AsDouble(args[10]);
+    const long long last_ns = PyLong_AsLongLong(args[12]);
+    if (PyErr_Occurred()) {
+        return NULL;
+    }
+    if (PyObject_GetBuffer(args[11], &data, PyBUF_SIMPLE) < 0) {
+        return NULL;
+    }
+    if (take_maps(args + 2, &maps) == 0) {
+        if (get_buffer(args[8], &q, sizeof(double), 1, "q") == 0) {
+            if (get_buffer(args[9], &v, sizeof(double), 1, "v") == 0) {
+                taken = take_repeat(&data, layout, &names, &maps, &q, &v, limit, last_ns, &sec,
+                                    &nanosec, &stamp_ns);
+                PyBuffer_Release(&v);
+            }
+            PyBuffer_Release(&q);
+        }
+        release_maps(&maps);
+    }
+    PyBuffer_Release(&data);
+    if (taken < 0) {
+        return NULL;
+    }
+    if (!taken) {
+        Py_RETURN_NONE;
+    }
+    return Py_BuildValue("((iI)L)", (int)sec, (unsigned int)nanosec, stamp_ns);
+}
+
 /* The root's q[0:7] (position, unit quaternion) and v[0:6] from 13 numbers, checked first. */
 static int merge_root(const double *values, double *q, double *v, double limit,
                       double zero_norm, double tolerance)
@@ -337,6 +511,15 @@ static PyMethodDef methods[] = {
      "positions[cos_from] and v[v_to] = velocities[v_from] (sequences or float64 memoryviews;\n"
      "either may be empty: absent)\n"
      "if every value is finite with |value| <= limit: 0; else write nothing and return 1."},
+    {"repeat", (PyCFunction)(void (*)(void))repeat, METH_FASTCALL,
+     "repeat(layout, names, scalar_from, scalar_to, cos_from, cos_to, v_from, v_to, q, v,\n"
+     "limit, data, last_ns) -> ((sec, nanosec), stamp_ns) or None\n\n"
+     "Merge a JointState's CDR bytes laid out as the known one: layout = (size, names_at,\n"
+     "positions_count_at, velocities_count_at, count, positions_at, velocities_at), `names`\n"
+     "(raw, mask, known): the name list at names_at as it last came, 0 at its padding, and\n"
+     "masked; positions and velocities `count` each. None, writing\n"
+     "nothing, where the bytes are laid out otherwise, the stamp is zero or before last_ns,\n"
+     "or a value is refused (see joints): the message is for the long way."},
     {"root", (PyCFunction)(void (*)(void))root, METH_FASTCALL,
      "root(values, q, v, limit, zero_norm, tolerance) -> status\n\n"
      "From 13 values (position, quaternion, linear, angular; a sequence or a float64\n"

@@ -8,8 +8,9 @@ helper was not built (a source tree imported as it is) numpy does the same.
 """
 
 from dataclasses import dataclass
+import functools
 import math
-from typing import Optional, Sequence
+from typing import Callable, Optional, Sequence
 
 import numpy as np
 import pinocchio as pin
@@ -243,6 +244,25 @@ class RobotState:
             self._velocity_known[layout.slots] = False
             self._velocities_complete = False
         return layout.update
+
+    def repeat_taker(self, names: tuple, layout: tuple) -> Optional[Callable]:
+        """
+        Return take(data, last_ns) for joint messages of `names` laid out as `layout` says.
+
+        `layout` is a reader's (offsets, name bytes) of the last such message. take merges a
+        message's positions and velocities in one compiled call and returns ((sec, nanosec),
+        stamp_ns); it returns None, changing nothing, for bytes laid out otherwise, a zero stamp
+        or one before last_ns, or a refused value. Offered only where taking such a message
+        changes nothing but q and v: the name list was taken before, every joint's position
+        and velocity are known; None otherwise (or without the compiled helper).
+        """
+        taken = self._layouts.get(names)
+        if (_merge is None or taken is None or not taken.drives_joints
+                or not (self._joints_complete and self._velocities_complete)):
+            return None
+        offsets, name_bytes = layout
+        return functools.partial(_merge.repeat, offsets, name_bytes, *taken.maps, self.q,
+                                 self.v, MAX_MAGNITUDE)
 
     def _set_efforts(self, layout: _NameLayout, efforts: Optional[Sequence[float]]) -> None:
         if efforts is None:

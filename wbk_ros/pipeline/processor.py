@@ -51,6 +51,8 @@ not fit its mass."""
 NO_MASS = 'no CoM: the model has no mass'
 MAX_STREAMS = 32
 """Joint-state streams (distinct name lists) whose stamps are remembered."""
+MAX_REPEATS = 4
+"""Streams whose next message is tried in one compiled call before it is read."""
 
 
 class Log(Protocol):
@@ -137,6 +139,8 @@ class InputProcessor:
         self._streams: dict = {}
         self._last_stream: tuple = (None, None)
         """(names, stream) of the last joint state: a reader hands the same tuple again."""
+        self._repeats: tuple = ()
+        """(take, stream) of the last streams: RobotState.repeat_taker's, newest first."""
 
     def add_listener(self, listener: ProcessorListener) -> None:
         """Tell `listener` of every event from now on."""
@@ -165,7 +169,7 @@ class InputProcessor:
         self._take_wrench = None
         self.last_joint_stamp_ns = self.odom_stamp_ns = None
         self.pending = None
-        self._streams, self._last_stream = {}, (None, None)
+        self._streams, self._last_stream, self._repeats = {}, (None, None), ()
         try:
             check_fits(model, self.config)
         except DOES_NOT_FIT as error:
@@ -206,6 +210,7 @@ class InputProcessor:
         stance = estimator.stance
         if stance.reads_efforts != self.joint_reader.with_efforts:
             self.joint_reader = JointStateReader(with_efforts=stance.reads_efforts)
+            self._repeats = ()
         if estimator.contacts.with_leg_odometry != self.odometry_reader.with_twist_covariance:
             self.odometry_reader = OdometryReader(estimator.contacts.with_leg_odometry)
         self._take_wrench = stance.take_wrench if isinstance(stance, WrenchStance) else None
@@ -276,6 +281,13 @@ class InputProcessor:
         state = self.state
         if state is None:
             return
+        if sequence is None:
+            for take, stream in self._repeats:
+                taken = take(data, stream.stamp_ns)
+                if taken is not None:
+                    stream.stamp_ns = taken[1]
+                    self._took_joints(*taken)
+                    return
         try:
             msg = self.joint_reader.read(data)
         except StateError as error:
@@ -301,6 +313,11 @@ class InputProcessor:
             return
         if update.unknown:
             self.health.note_unknown(update.unknown)
+        self._repeat_later(msg.names)
+        self._took_joints(stamp, stamp_ns)
+
+    def _took_joints(self, stamp: tuple, stamp_ns: int) -> None:
+        """Tell the listeners of a joint state taken, then publish (or hold it for the rate)."""
         self.last_joint_stamp_ns = stamp_ns
         for listener in self.listeners:
             listener.on_joints(stamp_ns)
@@ -310,6 +327,25 @@ class InputProcessor:
             self._publish(stamp)
         elif self.legs_only:
             self._publish_leg_odometry(stamp)
+
+    def _repeat_later(self, names: tuple) -> None:
+        """
+        Let the next message of this stream, laid out like this one, be taken in one call.
+
+        A taker holds the index maps, the offsets and the stream: it is dropped with the
+        state, the reader or the streams, and with all others when a message leaves a joint's
+        velocity unknown (a taker's message would then change what is known).
+        """
+        state, stream = self.state, self._last_stream[1]
+        if not state.joint_velocities_complete:
+            self._repeats = ()
+            return
+        if any(known is stream for _, known in self._repeats):
+            return
+        layout = self.joint_reader.repeat_layout()
+        take = None if layout is None else state.repeat_taker(names, layout)
+        if take is not None:
+            self._repeats = ((take, stream), *self._repeats[:MAX_REPEATS - 1])
 
     @guarded
     def on_wrench(self, frame: str, data: bytes, receipt_ns: Optional[int] = None) -> None:
@@ -357,6 +393,7 @@ class InputProcessor:
             if stream is None:
                 if len(self._streams) >= MAX_STREAMS:
                     self._streams.clear()
+                    self._repeats = ()
                 stream = self._streams[names] = _Stream(stamp_ns, sequence)
                 self._last_stream = (names, stream)
                 return True

@@ -188,6 +188,22 @@ class JointStateReader:
         return JointMessage(sec, nanosec, self._names, positions, velocities,
                             efforts if self.with_efforts else ())
 
+    def repeat_layout(self) -> Optional[tuple]:
+        """
+        Return where the last message kept its parts, for a compiled reader of the next ones.
+
+        (size, names_at, positions_count_at, velocities_count_at, count, positions_at,
+        velocities_at), then the name list's (bytes as they came, mask, masked bytes): for a
+        message with a position and a velocity for each name, efforts not read; None otherwise.
+        """
+        layout, count = self._layout, len(self._names)
+        if (layout is None or self.with_efforts or not count
+                or not layout.n_positions == layout.n_velocities == count):
+            return None
+        return ((layout.size, layout.names_at, layout.positions_count_at,
+                 layout.velocities_count_at, count, layout.positions_at, layout.velocities_at),
+                (self._raw, self._mask.tobytes(), self._known))
+
     def _names_match(self, data: bytes, start: int) -> bool:
         """
         Tell whether the last name list is at `start`, comparing every byte but padding.

@@ -1,0 +1,147 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""A joint state laid out like its stream's last one, taken in one compiled call: same result."""
+import logging
+
+import numpy as np
+import pytest
+from rclpy.serialization import serialize_message
+from support.messages import joint_state, odometry
+from support.recording_sink import RecordingSink
+from support.robots import DEMO_URDF
+from wbk_ros.core import RobotModel, RobotState, state as state_module
+from wbk_ros.pipeline.config import config_from_values
+from wbk_ros.pipeline.logs import ThrottledLog
+from wbk_ros.pipeline.processor import InputProcessor
+from wbk_ros.wire.inputs import JointStateReader
+
+MODEL = RobotModel.from_file(DEMO_URDF)
+LEGS = [n for n in MODEL.joint_names if n.startswith(('l_', 'r_'))]
+UPPER = [n for n in MODEL.joint_names if n not in LEGS]
+POSE = [0.0, 0.0, 0.9, 0.0, 0.0, 0.0, 1.0]
+KINDS = ('legs', 'upper', 'late', 'zero', 'nan', 'no velocity', 'frame', 'extra', 'jump')
+WEIGHTS = (0.4, 0.3, 0.05, 0.03, 0.04, 0.04, 0.05, 0.05, 0.04)
+
+
+class CountingMerge:
+    """The compiled merge module, counting the messages its repeat call took."""
+
+    def __init__(self, module):
+        self.module, self.taken, self.tried = module, 0, 0
+
+    def __getattr__(self, name):
+        return getattr(self.module, name)
+
+    def repeat(self, *args):
+        taken = self.module.repeat(*args)
+        self.tried += 1
+        self.taken += taken is not None
+        return taken
+
+
+def processor(repeats: bool) -> InputProcessor:
+    p = InputProcessor(config_from_values({'contact_frames': ['l_sole', 'r_sole']}),
+                       RecordingSink(), lambda: 7_000_000_000,
+                       ThrottledLog(logging.getLogger('test')), timed=False)
+    p.use_model(MODEL)
+    if not repeats:
+        p.state.repeat_taker = lambda names, layout: None
+    return p
+
+
+def message(kind: str, t: float, rng: np.random.Generator) -> bytes:
+    """Return a joint state of one of the two streams at about `t`, as `kind` says."""
+    names = list(UPPER if kind in ('upper', 'no velocity') else LEGS)
+    positions = rng.uniform(-1, 1, len(names))
+    velocities = rng.uniform(-2, 2, len(names))
+    at = {'upper': t - 0.002, 'late': t - 0.0105, 'zero': 0.0}.get(kind, t)
+    if kind == 'nan':
+        positions[len(names) // 2] = np.nan
+    if kind == 'extra':
+        names.append('gripper_not_in_the_urdf')
+        positions, velocities = np.append(positions, 0.3), np.append(velocities, 0.0)
+    msg = joint_state(names, positions, () if kind == 'no velocity' else velocities, at)
+    if kind == 'frame':
+        msg.header.frame_id = 'f' * int(rng.integers(1, 9))
+    return serialize_message(msg)
+
+
+@pytest.fixture
+def counting(monkeypatch):
+    merge = CountingMerge(state_module._merge)
+    monkeypatch.setattr(state_module, '_merge', merge)
+    return merge
+
+
+@pytest.mark.skipif(state_module._merge is None, reason='the compiled helper is not built')
+def test_repeats_give_the_outputs_state_and_counts_of_the_long_way(counting):
+    taking, reference = processor(repeats=True), processor(repeats=False)
+    rng = np.random.default_rng(7)
+    t = 1000.0
+    for step in range(800):
+        t += 0.001
+        kind = str(rng.choice(KINDS, p=WEIGHTS))
+        if kind == 'jump':
+            t -= 10.0
+        data = message(kind, t, rng)
+        both = (taking, reference)
+        if step % 2 == 0:
+            odom = serialize_message(odometry(POSE, [0.1, 0, 0, 0, 0, 0.2], 'base_link', t))
+            for p in both:
+                p.on_odometry(odom, step)
+        for p in both:
+            p.on_joint_state(data, step)
+        assert np.array_equal(taking.state.q, reference.state.q, equal_nan=True), (step, kind)
+        assert np.array_equal(taking.state.v, reference.state.v, equal_nan=True), (step, kind)
+    assert taking.sink.sent == reference.sink.sent
+    assert taking.health.rejected == reference.health.rejected
+    assert taking.health.events == reference.health.events
+    assert taking.health.unknown_names == reference.health.unknown_names
+    assert taking.state.missing_joints == reference.state.missing_joints == ()
+    for reason in ('out_of_order', 'zero_stamp', 'time_jump_back'):
+        assert taking.health.events[reason] > 0, reason
+    assert taking.health.rejected['non_finite'] > 0
+    assert counting.taken > 300, "most messages repeat their stream's layout"
+    assert counting.tried > counting.taken
+
+
+@pytest.mark.skipif(state_module._merge is None, reason='the compiled helper is not built')
+def test_a_message_without_velocities_stops_the_repeats_until_the_velocities_are_known(
+        counting):
+    p = processor(repeats=True)
+    p.on_odometry(serialize_message(odometry(POSE, [0] * 6, 'base_link', 1.0)), 0)
+    rng = np.random.default_rng(1)
+    kinds = ['legs', 'upper', 'legs', 'upper', 'legs', 'no velocity', 'legs', 'upper', 'legs',
+             'upper']
+    taken = []
+    for i, kind in enumerate(kinds):
+        before = counting.taken
+        p.on_joint_state(message(kind, 1.0 + 0.01 * i, rng), 0)
+        taken.append(counting.taken - before)
+        assert p.state.has_velocity == (i not in (0, 5, 6)), i
+    assert taken == [0, 0, 0, 1, 1, 0, 0, 0, 0, 1]
+
+
+@pytest.mark.skipif(state_module._merge is None, reason='the compiled helper is not built')
+def test_the_state_offers_a_taker_once_every_joint_is_known_and_it_merges_as_set_joints():
+    state, reference, reader = RobotState(MODEL), RobotState(MODEL), JointStateReader()
+    rng = np.random.default_rng(3)
+
+    def take_long_way(target, data):
+        msg = reader.read(data)
+        target.set_joints(msg.names, msg.positions, msg.velocities)
+        return msg.names
+
+    legs = take_long_way(state, message('legs', 1.0, rng))
+    assert state.repeat_taker(legs, reader.repeat_layout()) is None, 'upper joints unknown'
+    take_long_way(state, message('upper', 1.0, rng))
+    legs = take_long_way(state, message('legs', 1.001, rng))
+    take = state.repeat_taker(legs, reader.repeat_layout())
+    reference.q[:], reference.v[:] = state.q, state.v
+    data = message('legs', 1.002, rng)
+    assert take(data, 1_002_000_001) is None and np.array_equal(state.q, reference.q)
+    assert take(data, 1_002_000_000) == ((1, 2_000_000), 1_002_000_000)
+    take_long_way(reference, data)
+    assert np.array_equal(state.q, reference.q) and np.array_equal(state.v, reference.v)
+    assert take(message('upper', 1.003, rng), 0) is None
+    assert take(message('frame', 1.003, rng), 0) is None
