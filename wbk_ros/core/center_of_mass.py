@@ -32,7 +32,11 @@ class CenterOfMassReader:
         if center_of_mass is not None:
             joints, velocities = placement_table(data.oMi), motion_table(data.v)
         compiled = joints is not None and velocities is not None
-        self._joints, self._velocities = (joints, velocities) if compiled else (None, None)
+        self._joints, self._velocities, self._inertias = (
+            (memoryview(joints), memoryview(velocities),
+             (memoryview(self._masses), memoryview(self._levers))) if compiled
+            else (None, None, None))
+        """The compiled call's tables and (masses, levers), as memoryviews (frame_poses)."""
 
     @property
     def compiled(self) -> bool:
@@ -43,7 +47,7 @@ class CenterOfMassReader:
         """Write the CoM [m] and, `with_velocity`, its velocity [m/s] (else 0) into (2, 3) out."""
         if self._joints is not None:
             center_of_mass(self._joints, self._velocities if with_velocity else None,
-                           self._masses, self._levers, out)
+                           *self._inertias, out)
             return
         data = self._data
         level = pin.KinematicLevel.VELOCITY if with_velocity else pin.KinematicLevel.POSITION

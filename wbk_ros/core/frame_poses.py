@@ -8,7 +8,8 @@ joint: the forward pass needs no frame placements of its own, and only the frame
 are composed. Per-frame Python calls cost more than the kinematics themselves, so the joint
 placements are read as one (n_joints, 12) array mapped onto Pinocchio's own storage, and one
 compiled call (`_placements.c`) composes the selected frames and turns them into translations
-and quaternions. Where either is missing (a source tree the helper was not built in, as
+and quaternions (its constant arguments bound as memoryviews: a numpy array's buffer costs a
+call twice what a memoryview's does). Where either is missing (a source tree the helper was not built in, as
 `colcon test` without --symlink-install imports; a Pinocchio whose memory is laid out
 otherwise) each frame is composed by Pinocchio.
 """
@@ -86,20 +87,23 @@ class FramePoseReader:
         self._placements = [pin.SE3(frame.placement) for frame in frames]
         """Each frame's placement in its parent joint."""
         self._local = np.array([placement_row(m) for m in self._placements]).reshape(-1, 12)
-        self._joints = placement_table(data.oMi) if compose_poses is not None else None
+        joints = placement_table(data.oMi) if compose_poses is not None else None
+        self._tables = None if joints is None else (
+            memoryview(joints), memoryview(self._parents), memoryview(self._local))
+        """The compiled call's joint table, parents and local placements."""
         self.poses = np.zeros((len(frames), 7))
         """The last poses read into this reader's own buffer, one row per frame id."""
 
     @property
     def compiled(self) -> bool:
         """Tell whether poses come from Pinocchio's memory in one compiled call."""
-        return self._joints is not None
+        return self._tables is not None
 
     def read(self, out: Optional[np.ndarray] = None) -> np.ndarray:
         """Write the current poses [x y z qx qy qz qw] into `out` (default `poses`); return it."""
         out = self.poses if out is None else out
-        if self._joints is not None:
-            compose_poses(self._joints, self._parents, self._local, out)
+        if self._tables is not None:
+            compose_poses(*self._tables, out)
             return out
         joints = self._data.oMi
         for row, parent, placement in zip(out, self._parents.tolist(), self._placements):

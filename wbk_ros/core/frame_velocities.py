@@ -39,7 +39,9 @@ class FrameVelocityReader:
         if frame_twists is not None:
             joints, velocities = placement_table(data.oMi), motion_table(data.v)
             if joints is not None and velocities is not None:
-                self._tables = (joints, velocities)
+                self._tables = tuple(memoryview(array) for array in (
+                    joints, velocities, self._parents, self._local))
+                """The compiled call's arguments but the output, as memoryviews (frame_poses)."""
 
     @property
     def compiled(self) -> bool:
@@ -49,7 +51,7 @@ class FrameVelocityReader:
     def read(self, out: np.ndarray) -> None:
         """Write each frame's twist at the last pass with v into the (n, 6) `out`."""
         if self._tables is not None:
-            frame_twists(*self._tables, self._parents, self._local, out, self._code)
+            frame_twists(*self._tables, out, self._code)
             return
         model, data, frame = self._model, self._data, self._frame
         for frame_id, twist in zip(self._ids, out):

@@ -249,20 +249,21 @@ class RobotState:
         """
         Return take(data, last_ns) for joint messages of `names` laid out as `layout` says.
 
-        `layout` is a reader's (offsets, name bytes) of the last such message. take merges a
-        message's positions and velocities in one compiled call and returns ((sec, nanosec),
-        stamp_ns); it returns None, changing nothing, for bytes laid out otherwise, a zero stamp
-        or one before last_ns, or a refused value. Offered only where taking such a message
-        changes nothing but q and v: the name list was taken before, every joint's position
-        and velocity are known; None otherwise (or without the compiled helper).
+        `layout` is a reader's (offsets, name bytes) of the last such message; the arrays are
+        bound as memoryviews, whose buffers cost a call half what a numpy array's do. take
+        merges a message's positions and velocities in one compiled call and returns ((sec,
+        nanosec), stamp_ns); it returns None, changing nothing, for bytes laid out otherwise, a
+        zero stamp or one before last_ns, or a refused value. Offered only where taking such a
+        message changes nothing but q and v: the name list was taken before, every joint's
+        position and velocity are known; None otherwise (or without the compiled helper).
         """
         taken = self._layouts.get(names)
         if (_merge is None or taken is None or not taken.drives_joints
                 or not (self._joints_complete and self._velocities_complete)):
             return None
         offsets, name_bytes = layout
-        return functools.partial(_merge.repeat, offsets, name_bytes, *taken.maps, self.q,
-                                 self.v, MAX_MAGNITUDE)
+        arrays = (memoryview(array) for array in (*taken.maps, self.q, self.v))
+        return functools.partial(_merge.repeat, offsets, name_bytes, *arrays, MAX_MAGNITUDE)
 
     def _set_efforts(self, layout: _NameLayout, efforts: Optional[Sequence[float]]) -> None:
         if efforts is None:
