@@ -9,9 +9,9 @@ are composed. Per-frame Python calls cost more than the kinematics themselves, s
 placements are read as one (n_joints, 12) array mapped onto Pinocchio's own storage, and one
 compiled call (`_placements.c`) composes the selected frames and turns them into translations
 and quaternions (its constant arguments bound as memoryviews: a numpy array's buffer costs a
-call twice what a memoryview's does). Where either is missing (a source tree the helper was not built in, as
-`colcon test` without --symlink-install imports; a Pinocchio whose memory is laid out
-otherwise) each frame is composed by Pinocchio.
+call twice what a memoryview's does). Where either is missing (a source tree the helper was
+not built in, as `colcon test` without --symlink-install imports; a Pinocchio whose memory is
+laid out otherwise) each frame is composed by Pinocchio.
 """
 
 from typing import Callable, Optional, Sequence
