@@ -1,6 +1,6 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""A joint state laid out like its stream's last one, taken in one compiled call: same result."""
+"""Inputs laid out like their stream's last message, taken in one compiled call: same result."""
 import logging
 
 import numpy as np
@@ -27,7 +27,7 @@ class CountingMerge:
     """The compiled merge module, counting the messages its repeat call took."""
 
     def __init__(self, module):
-        self.module, self.taken, self.tried = module, 0, 0
+        self.module, self.taken, self.tried, self.bases = module, 0, 0, 0
 
     def __getattr__(self, name):
         return getattr(self.module, name)
@@ -38,6 +38,11 @@ class CountingMerge:
         self.taken += taken is not None
         return taken
 
+    def repeat_root(self, *args):
+        taken = self.module.repeat_root(*args)
+        self.bases += taken is not None
+        return taken
+
 
 def processor(repeats: bool) -> InputProcessor:
     p = InputProcessor(config_from_values({'contact_frames': ['l_sole', 'r_sole']}),
@@ -46,6 +51,7 @@ def processor(repeats: bool) -> InputProcessor:
     p.use_model(MODEL)
     if not repeats:
         p.state.repeat_taker = lambda names, layout: None
+        p.state.base_taker = lambda layout: None
     return p
 
 
@@ -63,6 +69,23 @@ def message(kind: str, t: float, rng: np.random.Generator) -> bytes:
     msg = joint_state(names, positions, () if kind == 'no velocity' else velocities, at)
     if kind == 'frame':
         msg.header.frame_id = 'f' * int(rng.integers(1, 9))
+    return serialize_message(msg)
+
+
+ODOMETRY_KINDS = ('steady', 'zero', 'nan', 'child', 'frame', 'non-unit')
+ODOMETRY_WEIGHTS = (0.75, 0.05, 0.05, 0.05, 0.05, 0.05)
+
+
+def base_odometry(kind: str, t: float, rng: np.random.Generator) -> bytes:
+    """Return odometry of the base at `t`, as `kind` says."""
+    pose, twist = list(POSE), list(rng.uniform(-1, 1, 6))
+    pose[0] = float(rng.uniform(-1, 1))
+    if kind == 'nan':
+        twist[2] = float('nan')
+    if kind == 'non-unit':
+        pose[6] = 1.5
+    msg = odometry(pose, twist, 'torso' if kind == 'child' else 'base_link',
+                   0.0 if kind == 'zero' else t, 'map' if kind == 'frame' else 'odom')
     return serialize_message(msg)
 
 
@@ -86,9 +109,11 @@ def test_repeats_give_the_outputs_state_and_counts_of_the_long_way(counting):
         data = message(kind, t, rng)
         both = (taking, reference)
         if step % 2 == 0:
-            odom = serialize_message(odometry(POSE, [0.1, 0, 0, 0, 0, 0.2], 'base_link', t))
+            odom = base_odometry(str(rng.choice(ODOMETRY_KINDS, p=ODOMETRY_WEIGHTS)), t, rng)
             for p in both:
                 p.on_odometry(odom, step)
+            assert taking.odom_stamp_ns == reference.odom_stamp_ns, step
+            assert taking.state.base_known == reference.state.base_known, step
         for p in both:
             p.on_joint_state(data, step)
         assert np.array_equal(taking.state.q, reference.state.q, equal_nan=True), (step, kind)
@@ -100,9 +125,12 @@ def test_repeats_give_the_outputs_state_and_counts_of_the_long_way(counting):
     assert taking.state.missing_joints == reference.state.missing_joints == ()
     for reason in ('out_of_order', 'zero_stamp', 'time_jump_back'):
         assert taking.health.events[reason] > 0, reason
-    assert taking.health.rejected['non_finite'] > 0
+    assert {'non_finite', 'non_unit_quaternion', 'wrong_child_frame'} <= set(
+        taking.health.rejected)
+    assert taking.odom_frame == reference.odom_frame
     assert counting.taken > 300, "most messages repeat their stream's layout"
     assert counting.tried > counting.taken
+    assert counting.bases > 200, 'most odometry repeats the last layout'
 
 
 @pytest.mark.skipif(state_module._merge is None, reason='the compiled helper is not built')

@@ -503,6 +503,94 @@ static PyObject *root(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
     return status < 0 ? NULL : PyLong_FromLong(status);
 }
 
+/* An Odometry laid out as a known one: its size, where its child_frame_id and its pose start;
+ * the frame names' bytes (each length, then text) compared where they lie. */
+enum { ODOMETRY_SIZE, CHILD_AT, VALUES_AT, ODOMETRY_FIELDS };
+
+#define COVARIANCE_DOUBLES 36
+
+static int odometry_as(const Py_buffer *data, const Py_ssize_t *layout, PyObject *frame,
+                       PyObject *child)
+{
+    const unsigned char *bytes = data->buf;
+    const Py_ssize_t size = layout[ODOMETRY_SIZE];
+    const Py_ssize_t frame_size = PyBytes_GET_SIZE(frame), child_size = PyBytes_GET_SIZE(child);
+    return (data->len == size && size >= FRAME_ID_AT && bytes[0] == 0x00 && bytes[1] == 0x01
+            && FRAME_ID_AT + frame_size <= size && layout[CHILD_AT] + child_size <= size
+            && layout[VALUES_AT] + (13 + COVARIANCE_DOUBLES) * 8 <= size
+            && memcmp(bytes + FRAME_ID_AT, PyBytes_AS_STRING(frame), (size_t)frame_size) == 0
+            && memcmp(bytes + layout[CHILD_AT], PyBytes_AS_STRING(child), (size_t)child_size)
+                   == 0);
+}
+
+static PyObject *repeat_root(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    Py_ssize_t layout[ODOMETRY_FIELDS];
+    double values[13];
+    Py_buffer data, q, v;
+    int32_t sec;
+    uint32_t nanosec;
+    int status = -1;
+
+    (void)module;
+    if (nargs != 9) {
+        PyErr_SetString(PyExc_TypeError, "repeat_root(layout, frame, child, q, v, limit, "
+                                         "zero_norm, tolerance, data) takes 9 arguments");
+        return NULL;
+    }
+    if (!PyTuple_CheckExact(args[0]) || PyTuple_GET_SIZE(args[0]) != ODOMETRY_FIELDS
+        || !PyBytes_CheckExact(args[1]) || !PyBytes_CheckExact(args[2])) {
+        PyErr_SetString(PyExc_TypeError, "layout: (size, child_at, values_at); frames: bytes");
+        return NULL;
+    }
+    for (Py_ssize_t i = 0; i < ODOMETRY_FIELDS; ++i) {
+        layout[i] = PyLong_AsSsize_t(PyTuple_GET_ITEM(args[0], i));
+        if (layout[i] < 0) {
+            if (!PyErr_Occurred()) {
+                PyErr_SetString(PyExc_ValueError, "layout: offsets are not negative");
+            }
+            return NULL;
+        }
+    }
+    const double limit = PyFloat_AsDouble(args[5]);
+    const double zero_norm = PyFloat_AsDouble(args[6]);
+    const double tolerance = PyFloat_AsDouble(args[7]);
+    if (PyErr_Occurred()) {
+        return NULL;
+    }
+    if (PyObject_GetBuffer(args[8], &data, PyBUF_SIMPLE) < 0) {
+        return NULL;
+    }
+    if (get_buffer(args[3], &q, sizeof(double), 1, "q") == 0) {
+        if (get_buffer(args[4], &v, sizeof(double), 1, "v") == 0) {
+            status = 0;
+            if (q.len < 7 * (Py_ssize_t)sizeof(double) || v.len < 6 * (Py_ssize_t)sizeof(double)) {
+                PyErr_SetString(PyExc_ValueError, "q needs 7 values and v 6 for a floating base");
+                status = -1;
+            } else if (odometry_as(&data, layout, args[1], args[2])) {
+                const unsigned char *at = (const unsigned char *)data.buf + layout[VALUES_AT];
+                memcpy(&sec, (const unsigned char *)data.buf + STAMP_AT, sizeof sec);
+                memcpy(&nanosec, (const unsigned char *)data.buf + STAMP_AT + 4, sizeof nanosec);
+                memcpy(values, at, 7 * sizeof(double));
+                memcpy(values + 7, at + (7 + COVARIANCE_DOUBLES) * 8, 6 * sizeof(double));
+                status = (sec != 0 || nanosec != 0)
+                         && merge_root(values, q.buf, v.buf, limit, zero_norm, tolerance)
+                                == MERGED;
+            }
+            PyBuffer_Release(&v);
+        }
+        PyBuffer_Release(&q);
+    }
+    PyBuffer_Release(&data);
+    if (status < 0) {
+        return NULL;
+    }
+    if (!status) {
+        Py_RETURN_NONE;
+    }
+    return PyLong_FromLongLong((long long)sec * 1000000000LL + (long long)nanosec);
+}
+
 static PyMethodDef methods[] = {
     {"joints", (PyCFunction)(void (*)(void))joints, METH_FASTCALL,
      "joints(positions, velocities, scalar_from, scalar_to, cos_from, cos_to, v_from, v_to, q, "
@@ -520,6 +608,13 @@ static PyMethodDef methods[] = {
      "masked; positions and velocities `count` each. None, writing\n"
      "nothing, where the bytes are laid out otherwise, the stamp is zero or before last_ns,\n"
      "or a value is refused (see joints): the message is for the long way."},
+    {"repeat_root", (PyCFunction)(void (*)(void))repeat_root, METH_FASTCALL,
+     "repeat_root(layout, frame, child, q, v, limit, zero_norm, tolerance, data) -> stamp_ns\n"
+     "or None\n\n"
+     "Do root() with an Odometry's CDR bytes laid out as the known one: layout = (size,\n"
+     "child_at, values_at), frame and child the frame names' bytes at the header's frame_id\n"
+     "and at child_at. None, writing nothing, where the bytes are laid out otherwise, the\n"
+     "stamp is zero or the pose is refused: the message is for the long way."},
     {"root", (PyCFunction)(void (*)(void))root, METH_FASTCALL,
      "root(values, q, v, limit, zero_norm, tolerance) -> status\n\n"
      "From 13 values (position, quaternion, linear, angular; a sequence or a float64\n"

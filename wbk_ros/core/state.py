@@ -193,6 +193,23 @@ class RobotState:
             self.twist_covariance = covariance
         self.base_known = True
 
+    def base_taker(self, layout: tuple) -> Optional[Callable]:
+        """
+        Return take(data) for base odometry laid out as `layout` says, or None.
+
+        `layout` is a reader's (offsets, frame bytes, child bytes) of the last odometry, taken.
+        take writes the base pose and twist of a message in one compiled call and returns its
+        stamp [ns]; None, changing nothing, for bytes laid out otherwise, a zero stamp or a
+        refused pose. The caller then sets base_known. Offered where the odometry's base is
+        the root joint (no transform between them) and the helper is built.
+        """
+        if _merge is None or not self._base_is_root or not self.model.floating_base:
+            return None
+        offsets, frame, child = layout
+        return functools.partial(_merge.repeat_root, offsets, frame, child, memoryview(self.q),
+                                 memoryview(self.v), MAX_MAGNITUDE, ZERO_NORM,
+                                 QUATERNION_NORM_TOLERANCE)
+
     def _set_base_values(self, values: tuple) -> None:
         """Check and write base pose and twist (13 values) without the compiled helper."""
         _check_values(values, 'base pose or twist')

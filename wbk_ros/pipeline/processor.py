@@ -140,7 +140,9 @@ class InputProcessor:
         self._last_stream: tuple = (None, None)
         """(names, stream) of the last joint state: a reader hands the same tuple again."""
         self._repeats: tuple = ()
-        """(take, stream) of the last streams: RobotState.repeat_taker's, newest first."""
+        """(take, stream, layout) of the last streams (RobotState.repeat_taker), newest first."""
+        self._base_repeat: Optional[tuple] = None
+        """(take, layout) of RobotState.base_taker, for odometry laid out as the last taken."""
 
     def add_listener(self, listener: ProcessorListener) -> None:
         """Tell `listener` of every event from now on."""
@@ -170,6 +172,7 @@ class InputProcessor:
         self.last_joint_stamp_ns = self.odom_stamp_ns = None
         self.pending = None
         self._streams, self._last_stream, self._repeats = {}, (None, None), ()
+        self._base_repeat = None
         try:
             check_fits(model, self.config)
         except DOES_NOT_FIT as error:
@@ -199,7 +202,7 @@ class InputProcessor:
             return
         if 'base_frame' in changed:
             self.state.rebase(config.base_frame or None)
-            self.odom_stamp_ns = None
+            self.odom_stamp_ns = self._base_repeat = None
         if not KINEMATICS_PARAMETERS.isdisjoint(changed):
             self._build_outputs()
 
@@ -213,6 +216,7 @@ class InputProcessor:
             self._repeats = ()
         if estimator.contacts.with_leg_odometry != self.odometry_reader.with_twist_covariance:
             self.odometry_reader = OdometryReader(estimator.contacts.with_leg_odometry)
+            self._base_repeat = None
         self._take_wrench = stance.take_wrench if isinstance(stance, WrenchStance) else None
         if old is not None:
             old.retire(keep=self.encoder.own_outputs)
@@ -245,6 +249,13 @@ class InputProcessor:
         state = self.state
         if state is None or not self.config.floating_base:
             return
+        repeat = self._base_repeat
+        if repeat is not None:
+            stamp_ns = repeat[0](data)
+            if stamp_ns is not None:
+                state.base_known = True
+                self._took_base(stamp_ns)
+                return
         try:
             msg = self.odometry_reader.read(data)
             if msg.child_frame_id != state.base_frame:
@@ -259,8 +270,20 @@ class InputProcessor:
         if stamp_ns == 0:
             self.health.events['zero_stamp'] += 1
             stamp_ns = self.clock_ns()
-        self.odom_stamp_ns = stamp_ns
         self.odom_frame = msg.frame_id or None
+        self._repeat_base_later(state)
+        self._took_base(stamp_ns)
+
+    def _repeat_base_later(self, state: RobotState) -> None:
+        """Let the next odometry laid out like this one be taken in one call (a new layout)."""
+        layout = self.odometry_reader.repeat_layout()
+        if self._base_repeat is None or self._base_repeat[1] != layout:
+            take = None if layout is None else state.base_taker(layout)
+            self._base_repeat = None if take is None else (take, layout)
+
+    def _took_base(self, stamp_ns: int) -> None:
+        """Pair the base odometry taken with the next joint states; tell the listeners."""
+        self.odom_stamp_ns = stamp_ns
         for listener in self.listeners:
             listener.on_base(stamp_ns)
 
@@ -282,7 +305,7 @@ class InputProcessor:
         if state is None:
             return
         if sequence is None:
-            for take, stream in self._repeats:
+            for take, stream, _ in self._repeats:
                 taken = take(data, stream.stamp_ns)
                 if taken is not None:
                     stream.stamp_ns = taken[1]
@@ -332,20 +355,23 @@ class InputProcessor:
         """
         Let the next message of this stream, laid out like this one, be taken in one call.
 
-        A taker holds the index maps, the offsets and the stream: it is dropped with the
-        state, the reader or the streams, and with all others when a message leaves a joint's
-        velocity unknown (a taker's message would then change what is known).
+        A taker holds the index maps, the offsets and the stream: it is replaced when its
+        stream's layout changes, dropped with the state, the reader or the streams, and with all
+        others when a message leaves a joint's velocity unknown (a taker's message would then
+        change what is known).
         """
         state, stream = self.state, self._last_stream[1]
         if not state.joint_velocities_complete:
             self._repeats = ()
             return
-        if any(known is stream for _, known in self._repeats):
-            return
         layout = self.joint_reader.repeat_layout()
+        if any(known is stream and known_layout == layout
+               for _, known, known_layout in self._repeats):
+            return
+        others = tuple(repeat for repeat in self._repeats if repeat[1] is not stream)
         take = None if layout is None else state.repeat_taker(names, layout)
-        if take is not None:
-            self._repeats = ((take, stream), *self._repeats[:MAX_REPEATS - 1])
+        self._repeats = (others if take is None
+                         else ((take, stream, layout), *others[:MAX_REPEATS - 1]))
 
     @guarded
     def on_wrench(self, frame: str, data: bytes, receipt_ns: Optional[int] = None) -> None:

@@ -306,6 +306,19 @@ class OdometryReader:
                       if self.with_twist_covariance else ())
         return OdometryMessage(sec, nanosec, *layout.names, values, covariance)
 
+    def repeat_layout(self) -> Optional[tuple]:
+        """
+        Return where the last message kept its parts, for a compiled reader of the next ones.
+
+        ((size, child_at, values_at), frame_id bytes, child_frame_id bytes: each its length,
+        then its text), with the twist covariance not read; None otherwise.
+        """
+        layout = self._layout
+        if layout is None or self.with_twist_covariance:
+            return None
+        return ((layout.size, layout.child_at, layout.values_at), layout.frame_id,
+                layout.child_frame_id)
+
 
 class WrenchReader:
     """Reads WrenchStamped bytes: its frame is found again where the last message had it."""
