@@ -2,14 +2,25 @@
 # SPDX-License-Identifier: Apache-2.0
 """The MCAP storage that writes a message record in one call: rosbags' own bytes."""
 import numpy as np
-from rosbags.rosbag2 import StoragePlugin, Writer
+import pytest
+from rosbags.rosbag2 import (
+    CompressionFormat,
+    CompressionMode,
+    StoragePlugin,
+    Writer,
+    WriterError,
+)
+from support.mcap_files import CHUNK, records
 from wbk_ros.bag.mcap_storage import BagWriter
 from wbk_ros.bag.sink import TYPESTORE
 
 
-def write(kind: type, path, messages: list) -> dict:
+def write(kind: type, path, messages: list, compressed: bool) -> dict:
     """Write (topic, log time, data) with a rosbags-like writer class; return its files."""
-    with kind(path, version=kind.VERSION_LATEST, storage_plugin=StoragePlugin.MCAP) as writer:
+    writer = kind(path, version=kind.VERSION_LATEST, storage_plugin=StoragePlugin.MCAP)
+    if compressed:
+        writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
+    with writer:
         connections = {}
         for topic, log_ns, data in messages:
             if topic not in connections:
@@ -19,7 +30,8 @@ def write(kind: type, path, messages: list) -> dict:
     return {file.name: file.read_bytes() for file in sorted(path.iterdir())}
 
 
-def test_the_files_are_rosbags_own_byte_for_byte(tmp_path):
+@pytest.mark.parametrize('compressed', [False, True], ids=['plain', 'zstd'])
+def test_the_files_are_rosbags_own_byte_for_byte(tmp_path, compressed):
     rng = np.random.default_rng(6)
     slab = memoryview(bytearray(rng.integers(0, 256, 1 << 16, dtype=np.uint8).tobytes()))
     messages = []
@@ -32,8 +44,23 @@ def test_the_files_are_rosbags_own_byte_for_byte(tmp_path):
     messages.append(('/topic_0', 5, b''))
     (tmp_path / 'ours').mkdir()
     (tmp_path / 'theirs').mkdir()
-    ours = write(BagWriter, tmp_path / 'ours' / 'bag', messages)
-    theirs = write(Writer, tmp_path / 'theirs' / 'bag', messages)
+    ours = write(BagWriter, tmp_path / 'ours' / 'bag', messages, compressed)
+    theirs = write(Writer, tmp_path / 'theirs' / 'bag', messages, compressed)
     assert list(ours) == list(theirs) == ['bag.mcap', 'metadata.yaml']
     assert ours == theirs
-    assert len(theirs['bag.mcap']) > 3 << 20, 'several chunks were closed'
+    chunks = [at for at, opcode, _ in records(theirs['bag.mcap']) if opcode == CHUNK]
+    assert len(chunks) >= 3, 'several chunks were closed'
+
+
+def test_a_connection_of_another_bag_is_refused(tmp_path):
+    (tmp_path / 'a').mkdir()
+    (tmp_path / 'b').mkdir()
+    with BagWriter(tmp_path / 'a' / 'bag', version=BagWriter.VERSION_LATEST,
+                   storage_plugin=StoragePlugin.MCAP) as one, \
+            BagWriter(tmp_path / 'b' / 'bag', version=BagWriter.VERSION_LATEST,
+                      storage_plugin=StoragePlugin.MCAP) as other:
+        mine = one.add_connection('/a', 'std_msgs/msg/String', typestore=TYPESTORE)
+        theirs = other.add_connection('/b', 'std_msgs/msg/String', typestore=TYPESTORE)
+        one.write(mine, 1, b'\x00\x01\x00\x00\x01\x00\x00\x00\x00')
+        with pytest.raises(WriterError, match='unknown connection'):
+            one.write(theirs, 2, b'')

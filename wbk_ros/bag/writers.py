@@ -16,6 +16,7 @@ from multiprocessing import shared_memory
 from pathlib import Path
 import shutil
 import signal
+import struct
 
 from rosbags.typesys import TypesysError
 
@@ -86,6 +87,8 @@ SLAB_BYTES = 8 << 20
 SHARED_MEMORY = Path('/dev/shm')
 SLABS = 3
 """Slabs in turn: the writer empties one while the pipeline fills the next."""
+ENTRY = struct.Struct('4q')
+"""A slab's message: connection index, log time, offset and size."""
 
 
 class ProcessWriter:
@@ -117,13 +120,14 @@ class ProcessWriter:
         self._view = self._slabs[self._slab].buf
         self._at = 0
         """Bytes of the current slab filled."""
-        self._entries: list = []
-        """(connection index, log time, offset, size) of the current slab."""
+        self._entries = bytearray()
+        """ENTRY of each message of the current slab, in a row: piped as one block of bytes,
+        where a list of tuples took pickle calls for each."""
 
     @property
     def held(self) -> int:
         """Return how many messages are put and not yet sent to the child."""
-        return len(self._entries)
+        return len(self._entries) // ENTRY.size
 
     def add_connection(self, topic: str, msgtype: str, definition: str = '', qos: tuple = ()):
         """Add a topic in the child; return its index there."""
@@ -139,7 +143,7 @@ class ProcessWriter:
             self.put_at(connection, self.log_ns, data)
             return
         self._view[at:end] = data
-        self._entries.append((connection, self.log_ns, at, end - at))
+        self._entries += ENTRY.pack(connection, self.log_ns, at, end - at)
         self._at = end
 
     def put_at(self, connection: int, log_ns: int, data) -> None:
@@ -152,7 +156,7 @@ class ProcessWriter:
         if self._at + size > SLAB_BYTES:
             self.flush()
         self._view[self._at:self._at + size] = data
-        self._entries.append((connection, log_ns, self._at, size))
+        self._entries += ENTRY.pack(connection, log_ns, self._at, size)
         self._at += size
 
     def flush(self) -> None:
@@ -163,7 +167,7 @@ class ProcessWriter:
         self._pipe.send(('slab', self._slab, self._entries))
         self._slab = self._free_slab()
         self._view = self._slabs[self._slab].buf
-        self._at, self._entries = 0, []
+        self._at, self._entries = 0, bytearray()
 
     def _free_slab(self) -> int:
         """Return the next slab, once the child has written what it held."""
@@ -221,7 +225,7 @@ def _serve(pipe, path: Path, storage_plugin, slabs: list) -> None:
                 connections.append(add_connection(writer, *request[1:]))
             elif request[0] == 'slab':
                 view = slabs[request[1]].buf
-                for index, log_ns, at, size in request[2]:
+                for index, log_ns, at, size in ENTRY.iter_unpack(request[2]):
                     write(connections[index], log_ns, view[at:at + size])
                 pipe.send(('written', request[1]))
             elif request[0] == 'write':
