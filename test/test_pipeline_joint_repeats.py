@@ -19,8 +19,9 @@ MODEL = RobotModel.from_file(DEMO_URDF)
 LEGS = [n for n in MODEL.joint_names if n.startswith(('l_', 'r_'))]
 UPPER = [n for n in MODEL.joint_names if n not in LEGS]
 POSE = [0.0, 0.0, 0.9, 0.0, 0.0, 0.0, 1.0]
-KINDS = ('legs', 'upper', 'late', 'zero', 'nan', 'no velocity', 'frame', 'extra', 'jump')
-WEIGHTS = (0.4, 0.3, 0.05, 0.03, 0.04, 0.04, 0.05, 0.05, 0.04)
+KINDS = ('legs', 'upper', 'late', 'zero', 'nan', 'no velocity', 'frame', 'extra', 'renamed',
+         'jump')
+WEIGHTS = (0.4, 0.26, 0.05, 0.03, 0.04, 0.04, 0.05, 0.05, 0.04, 0.04)
 
 
 class CountingMerge:
@@ -63,6 +64,9 @@ def message(kind: str, t: float, rng: np.random.Generator) -> bytes:
     at = {'upper': t - 0.002, 'late': t - 0.0105, 'zero': 0.0}.get(kind, t)
     if kind == 'nan':
         positions[len(names) // 2] = np.nan
+    if kind == 'renamed':
+        which = int(rng.choice([0, -1]))
+        names[which] = names[which][:-1] + '_'
     if kind == 'extra':
         names.append('gripper_not_in_the_urdf')
         positions, velocities = np.append(positions, 0.3), np.append(velocities, 0.0)

@@ -303,7 +303,17 @@ static int same_names(const unsigned char *bytes, const NameBytes *names)
     if (memcmp(bytes, names->raw, (size_t)names->size) == 0) {
         return 1;
     }
-    for (Py_ssize_t i = 0; i < names->size; ++i) {
+    Py_ssize_t i = 0;
+    for (; i + 8 <= names->size; i += 8) {
+        uint64_t word, mask, known;
+        memcpy(&word, bytes + i, 8);
+        memcpy(&mask, names->mask + i, 8);
+        memcpy(&known, names->known + i, 8);
+        if ((word & mask) != known) {
+            return 0;
+        }
+    }
+    for (; i < names->size; ++i) {
         if ((bytes[i] & names->mask[i]) != names->known[i]) {
             return 0;
         }
