@@ -97,7 +97,7 @@ class McapStorage(McapWriter):
         chunk_start = bio.tell()
         with chunk.bio.getbuffer() as whole, whole[:size] as content:
             compressed = self.compressor(content)
-            length = len(compressed) if isinstance(compressed, bytes) else compressed.nbytes
+            length = len(compressed)
             fields = CHUNK.pack(chunk.message_start_time, chunk.message_end_time, size, 0)
             bio.write(RECORD.pack(CHUNK_OPCODE, len(fields) + len(compression) + 8 + length))
             bio.write(fields + compression + struct.pack('<Q', length))

@@ -53,6 +53,8 @@ MAX_STREAMS = 32
 """Joint-state streams (distinct name lists) whose stamps are remembered."""
 MAX_REPEATS = 4
 """Streams whose next message is tried in one compiled call before it is read."""
+NO_REPEAT = (None, None)
+"""No odometry layout known, so no take."""
 
 
 class Log(Protocol):
@@ -141,8 +143,9 @@ class InputProcessor:
         """(names, stream) of the last joint state: a reader hands the same tuple again."""
         self._repeats: tuple = ()
         """(take, stream, layout) of the last streams (RobotState.repeat_taker), newest first."""
-        self._base_repeat: Optional[tuple] = None
-        """(take, layout) of RobotState.base_taker, for odometry laid out as the last taken."""
+        self._base_repeat: tuple = NO_REPEAT
+        """(take, layout): RobotState.base_taker's take (None where not offered) for odometry
+        laid out as the last one taken."""
 
     def add_listener(self, listener: ProcessorListener) -> None:
         """Tell `listener` of every event from now on."""
@@ -172,7 +175,7 @@ class InputProcessor:
         self.last_joint_stamp_ns = self.odom_stamp_ns = None
         self.pending = None
         self._streams, self._last_stream, self._repeats = {}, (None, None), ()
-        self._base_repeat = None
+        self._base_repeat = NO_REPEAT
         try:
             check_fits(model, self.config)
         except DOES_NOT_FIT as error:
@@ -202,7 +205,7 @@ class InputProcessor:
             return
         if 'base_frame' in changed:
             self.state.rebase(config.base_frame or None)
-            self.odom_stamp_ns = self._base_repeat = None
+            self.odom_stamp_ns, self._base_repeat = None, NO_REPEAT
         if not KINEMATICS_PARAMETERS.isdisjoint(changed):
             self._build_outputs()
 
@@ -216,7 +219,7 @@ class InputProcessor:
             self._repeats = ()
         if estimator.contacts.with_leg_odometry != self.odometry_reader.with_twist_covariance:
             self.odometry_reader = OdometryReader(estimator.contacts.with_leg_odometry)
-            self._base_repeat = None
+            self._base_repeat = NO_REPEAT
         self._take_wrench = stance.take_wrench if isinstance(stance, WrenchStance) else None
         if old is not None:
             old.retire(keep=self.encoder.own_outputs)
@@ -249,9 +252,9 @@ class InputProcessor:
         state = self.state
         if state is None or not self.config.floating_base:
             return
-        repeat = self._base_repeat
-        if repeat is not None:
-            stamp_ns = repeat[0](data)
+        take = self._base_repeat[0]
+        if take is not None:
+            stamp_ns = take(data)
             if stamp_ns is not None:
                 state.base_known = True
                 self._took_base(stamp_ns)
@@ -277,9 +280,8 @@ class InputProcessor:
     def _repeat_base_later(self, state: RobotState) -> None:
         """Let the next odometry laid out like this one be taken in one call (a new layout)."""
         layout = self.odometry_reader.repeat_layout()
-        if self._base_repeat is None or self._base_repeat[1] != layout:
-            take = None if layout is None else state.base_taker(layout)
-            self._base_repeat = None if take is None else (take, layout)
+        if layout != self._base_repeat[1]:
+            self._base_repeat = (state.base_taker(layout), layout)
 
     def _took_base(self, stamp_ns: int) -> None:
         """Pair the base odometry taken with the next joint states; tell the listeners."""
