@@ -166,11 +166,17 @@ def test_a_bad_type_at_start_up_exits_1_in_one_line(ros_args, line):
     assert len(lines) == 1 and lines[0].endswith(line), result.stderr
 
 
+SPINNING = 0.5
+"""Seconds after the model line by which the node spins: a SIGINT within the first few
+milliseconds can end rclpy's events executor with SIGABRT (its own start-up race)."""
+
+
 def test_an_integer_for_a_double_starts():
     process = subprocess.Popen([WBK_NODE, '--ros-args', '-p', f'urdf_path:={DEMO_URDF}',
                                 '-p', 'publish_rate:=50'], stderr=subprocess.PIPE, text=True)
     try:
         assert 'model "wbk_demo_humanoid"' in process.stderr.readline()
+        time.sleep(SPINNING)
     finally:
         process.send_signal(signal.SIGINT)
         _, err = process.communicate(timeout=20)
