@@ -149,6 +149,26 @@ class TestOdometryConvention:
         assert k.frame_jacobian('imu', 'LOCAL') @ state.v == pytest.approx(twist, abs=1e-12)
 
 
+@pytest.mark.parametrize('first', [
+    'nonlinear_effects', 'centroidal_momentum', 'centroidal_momentum_matrix', 'contact_drift',
+    'contact_jacobian', 'com', 'link_poses', 'task_velocities',
+])
+def test_contact_twists_are_read_whatever_is_asked_first(talos, first):
+    """The twists are read on request: a query run before them leaves them as they were."""
+    contacts = ['left_sole_link', 'gripper_left_fingertip_1_link']
+    wbk = WholeBodyKinematics(talos, contact_frames=contacts, task_frames=['arm_right_7_link'],
+                              second_order=first == 'contact_drift')
+    rng = np.random.default_rng(21)
+    for _ in range(2):
+        q, v = random_state(talos, rng)
+        k = wbk.update(q, v)
+        getattr(k, first)()
+        for row, contact in zip(k.contact_velocities(), contacts):
+            expected = expected_twists(talos, q, v, contact)['LOCAL_WORLD_ALIGNED']
+            np.testing.assert_allclose(row, expected, atol=1e-6)
+        np.testing.assert_array_equal(k.contact_residual(), k.contact_velocities()[:, :3].ravel())
+
+
 def test_frame_placements_and_contact_positions_follow_every_update(talos):
     rng = np.random.default_rng(12)
     wbk = WholeBodyKinematics(talos, contact_frames=['left_sole_link', 'right_sole_link'])

@@ -34,9 +34,9 @@ class WholeBodyKinematics:
     """
     Runs the Pinocchio work once per state; what it derives is cached until the next update.
 
-    Per update: forward kinematics (with v where given, one pass) and each contact frame's twist
-    `{}_R v_i = J_i v` in `reference_frame` R, read from the pass's joint velocities. Everything
-    else (link poses and the CoM from the joints' placements, the frames' placements, the
+    Per update: forward kinematics (with v where given, one pass). Everything else (link poses
+    and the CoM from the joints' placements, each contact frame's twist `{}_R v_i = J_i v` in
+    `reference_frame` R from the pass's joint velocities, the frames' placements, the
     Jacobians, task quantities, drift, momentum) is computed on first request and kept in one
     cache that `update()` clears: the default outputs need no Jacobian nor any frame's
     placement, and a pass over every joint's Jacobian costs as much as the forward kinematics.
@@ -97,13 +97,8 @@ class WholeBodyKinematics:
         where mimics are driven here."""
         self._cache: dict = {}
         """What this update derived beyond the Jacobians and twists; cleared by update()."""
-        self.velocities = read_only(self._velocities)
-        """(n, 6) twists [linear; angular] `{}_R v_i = J_i v` of the contact frames at the last
-        update with v (read-only)."""
-        self.residual = read_only(self._residual)
-        """Stacked `J_c v` in R at the last update with v: each contact's constraint rows, zero
-        under rigid contact (read-only)."""
         self._read_only = {name: read_only(array) for name, array in (
+            ('twists', self._velocities), ('residual', self._residual),
             ('com', self._com[0]), ('com_velocity', self._com[1]),
             ('poses', self.link_pose_reader.poses), ('task_poses', self._task_poses.poses))}
 
@@ -130,11 +125,6 @@ class WholeBodyKinematics:
             cache[VELOCITY_PASS] = True
         else:
             pin.forwardKinematics(model, data, q)
-        if has_velocity:
-            self._contact_twists.read(self._velocities)
-            if not self._residual_is_view:
-                self._velocities.reshape(-1).take(self._constraint_rows, 0, self._residual,
-                                                  'clip')
         self.generation += 1
         return Kinematics(self, self.generation, has_velocity)
 
@@ -152,6 +142,22 @@ class WholeBodyKinematics:
             self.link_pose_reader.read()
             self._cache['poses'] = True
         return self._read_only['poses']
+
+    def contact_velocities(self) -> np.ndarray:
+        """(n, 6) twists [linear; angular] `{}_R v_i = J_i v` of the contact frames (read-only)."""
+        if 'twists' not in self._cache:
+            self._contact_twists.read(self._velocities)
+            if not self._residual_is_view:
+                self._velocities.reshape(-1).take(self._constraint_rows, 0, self._residual,
+                                                  'clip')
+            self._cache['twists'] = True
+        return self._read_only['twists']
+
+    def contact_residual(self) -> np.ndarray:
+        """Stacked `J_c v` in R: each contact's constraint rows, zero under rigid contact."""
+        if 'twists' not in self._cache:
+            self.contact_velocities()
+        return self._read_only['residual']
 
     def contact_jacobians(self) -> list:
         """`{}_R J_i`, the 6 x nv Jacobian of each contact frame in R."""
@@ -310,7 +316,7 @@ class WholeBodyKinematics:
     def contact_world_velocities(self) -> np.ndarray:
         """(n, 3) world linear velocities of the contact frames' origins, from the pass's."""
         if self.reference_frame == LWA:
-            return self._velocities[:, :3].copy()
+            return self.contact_velocities()[:, :3].copy()
         model, data = self.model.pin_model, self.data
         return np.array([pin.getFrameVelocity(model, data, frame_id, LWA).linear
                          for frame_id in self.contact_ids]).reshape(-1, 3)
@@ -418,14 +424,14 @@ class Kinematics:
         owner = self._owner
         if owner.generation != self._generation or not self.has_velocity:
             self._velocity_owner('contact residual')
-        return owner.residual
+        return owner.contact_residual()
 
     def contact_velocities(self) -> np.ndarray:
         """(n_contacts, 6) twists [linear; angular] of the contact frames in reference_frame."""
         owner = self._owner
         if owner.generation != self._generation or not self.has_velocity:
             self._velocity_owner('contact velocity')
-        return owner.velocities
+        return owner.contact_velocities()
 
     def task_poses(self) -> np.ndarray:
         """(k, 7) world poses [x y z qx qy qz qw] of the task frames, in task_frames order."""

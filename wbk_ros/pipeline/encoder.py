@@ -14,6 +14,7 @@ import pinocchio as pin
 from rclpy.serialization import serialize_message
 from std_msgs.msg import UInt8MultiArray
 
+from wbk_ros.core import Kinematics
 from wbk_ros.pipeline import outputs
 from wbk_ros.pipeline.config import Config
 from wbk_ros.pipeline.controller_outputs import ControllerOutputs
@@ -108,19 +109,30 @@ class OutputEncoder:
             opened.append(outputs.LEG_ODOMETRY)
         return opened
 
+    def send_link_poses(self, k: Kinematics, stamp: tuple, world_frame: str) -> None:
+        """
+        Stamp and send the link poses of `k`, the update's kinematics.
+
+        The poses go out as soon as the forward pass gives them, before the contacts are
+        judged: the first output waits for nothing it does not need.
+        """
+        if world_frame != self._world_frame:
+            self._frame_outputs(world_frame)
+        self._framed_poses.stamp(*stamp)
+        k.write_link_poses(self._framed_poses.values)
+        self._send_poses(self._framed_poses.buffer)
+
     def send(self, result: UpdateResult, world_frame: str, base_frame: str) -> None:
         """
         Copy `result` into the outputs and send them (leg odometry in `base_frame`).
 
-        Every number is written before the first message is sent, and the messages then go out
-        in one loop: the transport's code runs back to back, as warm as in a bare relay.
+        With the base known, send_link_poses() has sent the poses of the same kinematics.
+        Every other number is written before the next message is sent, and the messages then
+        go out in one loop: the transport's code runs back to back, as warm as in a bare relay.
         """
         if result.with_base:
-            if world_frame != self._world_frame:
-                self._frame_outputs(world_frame)
             k = result.kinematics
             stamp_messages(self._stamped, *result.stamp)
-            k.write_link_poses(self._framed_poses.values)
             if self.with_com:
                 self._framed_com.values[:] = k.com()
             if self.with_jacobian:
@@ -164,16 +176,15 @@ class OutputEncoder:
         self._framed_com_velocity = self.com_velocity.frame(world_frame)
         self._framed_twists = [message.frame(frame or world_frame)
                                for frame, message in zip(self.twist_frames, self.twists)]
-        self._stamped = [self._framed_poses, self._framed_com, self._framed_com_velocity,
-                         *self._framed_twists]
-        """The messages whose header stamp every update rewrites."""
+        self._stamped = [self._framed_com, self._framed_com_velocity, *self._framed_twists]
+        """The messages but the poses whose header stamp every update rewrites."""
         self._batches = (self._batch(False), self._batch(True))
-        """(sender, bytes) of every per-update message, without and with velocity."""
+        """(sender, bytes) of the per-update messages after the poses, without and with v."""
         self._world_frame = world_frame
 
     def _batch(self, with_velocity: bool) -> tuple:
-        """Return (sender, bytes) of the per-update messages in the order they are sent."""
-        batch = [(self._send_poses, self._framed_poses.buffer)]
+        """Return (sender, bytes) of the per-update messages after the link poses, in order."""
+        batch = []
         if self.with_com:
             batch.append((self._send_com, self._framed_com.buffer))
         if self.with_jacobian:

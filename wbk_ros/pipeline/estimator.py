@@ -4,7 +4,7 @@
 
 from typing import Optional
 
-from wbk_ros.core import RobotModel, RobotState, WholeBodyKinematics
+from wbk_ros.core import Kinematics, RobotModel, RobotState, WholeBodyKinematics
 from wbk_ros.core.contacts import LegOdometry
 from wbk_ros.pipeline.config import Config
 from wbk_ros.pipeline.contacts import ContactTracker
@@ -15,6 +15,9 @@ from wbk_ros.pipeline.stance import stance_source
 class Estimator:
     """
     Runs one update: kinematics, then stance, slips and leg odometry, copied into a result.
+
+    The two steps are two calls, so the link poses can be sent between them: they need no
+    contact judged.
 
     Lives as long as the kinematics parameters (links, frames, contact model, reference frame,
     detection, thresholds); the processor builds a new one when they change.
@@ -38,9 +41,13 @@ class Estimator:
                                   and not self.stance.measures_forces)
         """Leg odometry can be published before any odometry: fixed stance needs no vertical."""
 
-    def update(self, state: RobotState, stamp: tuple, received_ns: int) -> UpdateResult:
-        """Compute the update of the held state (base known), stamped (sec, nanosec)."""
-        k = self.kinematics.update(state.q, state.v if state.has_velocity else None)
+    def kinematics_of(self, state: RobotState) -> Kinematics:
+        """Run the forward pass of the held state (base known), with v where known."""
+        return self.kinematics.update(state.q, state.v if state.has_velocity else None)
+
+    def judge(self, k: Kinematics, state: RobotState, stamp: tuple, received_ns: int
+              ) -> UpdateResult:
+        """Judge the contacts at `k` (the held state's kinematics), stamped (sec, nanosec)."""
         contacts = self.contacts
         states = contacts.update(k, state, stamp[0] * 1_000_000_000 + stamp[1])
         forces, leg = self.stance.normal_forces, contacts.leg

@@ -94,8 +94,9 @@ class InputProcessor:
     base until `base_frame` changes; estimator and encoder until a kinematics parameter changes.
     The world frame is derived on use, so it follows its parameter at once.
 
-    Data flows one way: bytes in, the held state, `Estimator.update` -> an UpdateResult, which
-    the encoder copies into messages and every listener receives.
+    Data flows one way: bytes in, the held state, its kinematics (the link poses sent at once),
+    `Estimator.judge` -> an UpdateResult, which the encoder copies into the other messages and
+    every listener receives.
     """
 
     def __init__(self, config: Config, sink: Sink, clock_ns: Callable[[], int], log: Log,
@@ -469,8 +470,11 @@ class InputProcessor:
         started = compute.start()
         state = self.state
         self.last_update_ns = self.receipt_ns
-        self.last_result = result = self.estimator.update(state, stamp, self.receipt_ns)
-        self.encoder.send(result, self.world_frame, state.base_frame)
+        estimator, encoder, world_frame = self.estimator, self.encoder, self.world_frame
+        k = estimator.kinematics_of(state)
+        encoder.send_link_poses(k, stamp, world_frame)
+        self.last_result = result = estimator.judge(k, state, stamp, self.receipt_ns)
+        encoder.send(result, world_frame, state.base_frame)
         for listener in self.listeners:
             listener.on_update(result)
         compute.add(started)
