@@ -368,6 +368,9 @@ def end_to_end_stage(seconds: float = END_TO_END_SECONDS) -> dict:
     """
     Stage 5 on Talos, 2 contacts: node and relay under both executors, the raw relay once.
 
+    The node runs as many rounds as the output relay, each beside one: the lowest of three
+    against the lowest of three.
+
     The contact-detection setting runs beside the default one, against a relay of the same
     joint states (efforts included) of a state whose soles stand still.
     """
@@ -377,9 +380,9 @@ def end_to_end_stage(seconds: float = END_TO_END_SECONDS) -> dict:
     default = inputs(model)
     standing = standing_inputs(model, contacts[:2])
     efforts = efforts_of(model, *standing[:3], contacts[:2])
-    runs = [(kind, DEFAULT_EXECUTOR, '') for kind in ('relay', 'node')] * DEFAULT_ROUNDS
-    runs += [(kind, DEFAULT_EXECUTOR, '') for kind in ('raw relay', 'output relay', 'node',
-                                                       'output relay')]
+    runs = [(kind, DEFAULT_EXECUTOR, '') for kind in ('relay', 'node', 'output relay')
+            ] * DEFAULT_ROUNDS
+    runs += [(kind, DEFAULT_EXECUTOR, '') for kind in ('raw relay', 'node', 'output relay')]
     runs += [(kind, 'single', '') for kind in ('relay', 'node') if DEFAULT_EXECUTOR != 'single']
     runs += [(kind, DEFAULT_EXECUTOR, ' effort') for kind in ('relay', 'node')]
     rounds: dict = {}
