@@ -32,7 +32,7 @@ STAGES = (
     'wbk_ros.pipeline.encoder:OutputEncoder.send',
     'wbk_ros.pipeline.markers:MarkerOutput.send',
 )
-"""module:Class.method of each stage timed, outermost first."""
+"""module:Class.method of each stage timed, outermost first; one a checkout lacks is skipped."""
 
 
 def wrap(spec: str, totals: dict) -> None:
@@ -40,7 +40,9 @@ def wrap(spec: str, totals: dict) -> None:
     module_name, _, qualified = spec.partition(':')
     class_name, _, method_name = qualified.partition('.')
     owner = getattr(importlib.import_module(module_name), class_name)
-    method = getattr(owner, method_name)
+    method = getattr(owner, method_name, None)
+    if method is None:
+        return
     counts = totals[qualified] = [0, 0]
     clock = time.thread_time_ns
 
