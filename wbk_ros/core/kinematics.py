@@ -96,7 +96,7 @@ class WholeBodyKinematics:
         """The configuration of the last update, as given (not copied): Pinocchio's full one
         where mimics are driven here."""
         self._cache: dict = {}
-        """What this update derived beyond the Jacobians and twists; cleared by update()."""
+        """What this update derived (twists, poses, Jacobians, ...); cleared by update()."""
         self._read_only = {name: read_only(array) for name, array in (
             ('twists', self._velocities), ('residual', self._residual),
             ('com', self._com[0]), ('com_velocity', self._com[1]),
