@@ -12,8 +12,8 @@ from pathlib import Path
 import sys
 
 from rosbags.rosbag2 import Reader, StoragePlugin, Writer
-from wbk_ros.bag.reader import open_bag
-from wbk_ros.bag.sink import TYPESTORE
+from wbk_ros.bag.input.reader import open_bag
+from wbk_ros.bag.output.sink import TYPESTORE
 
 INPUTS = ('/joint_states', '/odom', '/robot_description')
 

@@ -30,7 +30,7 @@ from rclpy.task import Future
 from sensor_msgs.msg import JointState
 
 from wbk_ros.node.qos import LATCHED_QOS as LATCHED
-from wbk_ros.pipeline import outputs
+from wbk_ros.pipeline.encode import outputs
 from wbk_ros.wire.cdr import STAMP, STAMP_OFFSET
 
 HERE = Path(__file__).resolve().parent

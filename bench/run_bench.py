@@ -199,9 +199,9 @@ refused; how long it takes is measured here)."""
 def refusal_row() -> dict:
     """Seconds the pipeline takes to refuse each bad description, the model kept."""
     import logging
-    from wbk_ros.pipeline.config import config_from_values
-    from wbk_ros.pipeline.logs import ThrottledLog
-    from wbk_ros.pipeline.processor import InputProcessor
+    from wbk_ros.pipeline.config.parameters import config_from_values
+    from wbk_ros.pipeline.ingest.logs import ThrottledLog
+    from wbk_ros.pipeline.ingest.processor import InputProcessor
     from support.recording_sink import RecordingSink
     processor = InputProcessor(config_from_values({}), RecordingSink(), lambda: 0,
                                ThrottledLog(logging.getLogger('bench')))

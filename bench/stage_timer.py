@@ -17,20 +17,20 @@ import sys
 import time
 
 STAGES = (
-    'wbk_ros.pipeline.processor:InputProcessor.on_joint_state',
-    'wbk_ros.pipeline.processor:InputProcessor.on_odometry',
+    'wbk_ros.pipeline.ingest.processor:InputProcessor.on_joint_state',
+    'wbk_ros.pipeline.ingest.processor:InputProcessor.on_odometry',
     'wbk_ros.wire.inputs:JointStateReader.read',
     'wbk_ros.core.state:RobotState.set_joints',
     'wbk_ros.wire.inputs:OdometryReader.read',
     'wbk_ros.core.state:RobotState.set_base',
-    'wbk_ros.pipeline.processor:InputProcessor._publish',
-    'wbk_ros.pipeline.estimator:Estimator.kinematics_of',
+    'wbk_ros.pipeline.ingest.processor:InputProcessor._publish',
+    'wbk_ros.pipeline.estimate.estimator:Estimator.kinematics_of',
     'wbk_ros.core.kinematics:WholeBodyKinematics.update',
-    'wbk_ros.pipeline.encoder:OutputEncoder.send_link_poses',
-    'wbk_ros.pipeline.estimator:Estimator.judge',
-    'wbk_ros.pipeline.contacts:ContactTracker.update',
-    'wbk_ros.pipeline.encoder:OutputEncoder.send',
-    'wbk_ros.pipeline.markers:MarkerOutput.send',
+    'wbk_ros.pipeline.encode.encoder:OutputEncoder.send_link_poses',
+    'wbk_ros.pipeline.estimate.estimator:Estimator.judge',
+    'wbk_ros.pipeline.estimate.contact_tracker:ContactTracker.update',
+    'wbk_ros.pipeline.encode.encoder:OutputEncoder.send',
+    'wbk_ros.pipeline.encode.markers:MarkerOutput.send',
 )
 """module:Class.method of each stage timed, outermost first; one a checkout lacks is skipped."""
 
@@ -58,7 +58,7 @@ def wrap(spec: str, totals: dict) -> None:
 
 def idle() -> None:
     """Make both input callbacks return at once."""
-    from wbk_ros.pipeline.processor import InputProcessor
+    from wbk_ros.pipeline.ingest.processor import InputProcessor
     InputProcessor.on_joint_state = lambda self, *args: None
     InputProcessor.on_odometry = lambda self, *args: None
 

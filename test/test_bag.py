@@ -17,12 +17,12 @@ from std_msgs.msg import Float64MultiArray
 from support.bag_files import motion, read_bag, write_bag
 from support.harness import Harness, LATCHED
 from support.robots import robot_urdf, SOLO12, TALOS
-from wbk_ros.bag.main import main as wbk_bag
-from wbk_ros.bag.report import DPI, PANEL_INCHES
+from wbk_ros.bag.cli import main as wbk_bag
+from wbk_ros.bag.report.run_report import DPI, PANEL_INCHES
 from wbk_ros.core import RobotModel
 from wbk_ros.demo.gait import STEP_PERIOD
 from wbk_ros.demo.record import record
-from wbk_ros.pipeline import outputs
+from wbk_ros.pipeline.encode import outputs
 
 ROBOTS = {'talos': (TALOS, ['left_sole_link', 'right_sole_link']),
           'solo12': (SOLO12, ['FL_FOOT', 'FR_FOOT', 'HL_FOOT', 'HR_FOOT'])}

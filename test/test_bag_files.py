@@ -6,7 +6,7 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from support.bag_files import motion, read_bag
 from support.robots import robot_urdf, TALOS
 from test_bag import run
-from wbk_ros.bag.sink import TYPESTORE
+from wbk_ros.bag.output.sink import TYPESTORE
 from wbk_ros.core import RobotModel
 import yaml
 

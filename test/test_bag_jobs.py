@@ -9,9 +9,10 @@ from mcap.reader import make_reader
 import pytest
 from support.bag_files import read_bag
 from test_bag import run, talos_bag
-from wbk_ros.bag import read_ahead, writers
-from wbk_ros.bag.records import Record
-from wbk_ros.bag.run import STORAGES
+from wbk_ros.bag.input import read_ahead
+from wbk_ros.bag.input.messages import Record
+from wbk_ros.bag.output import writers
+from wbk_ros.bag.run.driver import STORAGES
 
 
 def files(output) -> dict:

@@ -9,7 +9,7 @@ from support.bag_files import motion, read_bag
 from support.mcap_files import CHUNK, data_end, records, write_mcap
 from support.robots import robot_urdf, TALOS
 from test_bag import run
-from wbk_ros.bag.main import main as wbk_bag
+from wbk_ros.bag.cli import main as wbk_bag
 from wbk_ros.core import RobotModel
 
 MODEL = RobotModel.from_file(robot_urdf(TALOS))

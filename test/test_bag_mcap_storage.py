@@ -11,8 +11,8 @@ from rosbags.rosbag2 import (
     WriterError,
 )
 from support.mcap_files import CHUNK, records
-from wbk_ros.bag.mcap_storage import BagWriter
-from wbk_ros.bag.sink import TYPESTORE
+from wbk_ros.bag.output.mcap_storage import BagWriter
+from wbk_ros.bag.output.sink import TYPESTORE
 
 
 def write(kind: type, path, messages: list, compressed: bool) -> dict:

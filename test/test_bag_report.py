@@ -3,7 +3,7 @@
 """The report's numbers, taken update by update in memory that does not grow with the bag."""
 import numpy as np
 import pytest
-from wbk_ros.bag.report import COLUMNS, LISTED_EVENTS, RunRecord, summary_lines
+from wbk_ros.bag.report.run_report import COLUMNS, LISTED_EVENTS, RunRecord, summary_lines
 
 MS = 1_000_000
 

@@ -10,7 +10,7 @@ from support.bag_files import motion, read_bag, write_bag
 from support.messages import joint_state
 from support.robots import DEMO_URDF, robot_urdf, TALOS
 from test_bag import talos_bag
-from wbk_ros.bag.main import main as wbk_bag
+from wbk_ros.bag.cli import main as wbk_bag
 from wbk_ros.core import RobotModel
 from wbk_ros.demo.record import record
 
@@ -118,7 +118,7 @@ def test_an_unknown_contact_frame_is_refused_in_exactly_one_line(tmp_path, capsy
 def test_copy_all_puts_every_input_topic_into_the_output(tmp_path):
     from rosbags.rosbag2 import StoragePlugin, Writer
     from sensor_msgs.msg import Image
-    from wbk_ros.bag.sink import TYPESTORE
+    from wbk_ros.bag.output.sink import TYPESTORE
     messages = motion(TALOS_MODEL, 20)
     image = serialize_message(Image(height=2, width=3, encoding='mono8', step=3,
                                     data=bytes(range(6))))
@@ -145,8 +145,8 @@ def test_copy_all_puts_every_input_topic_into_the_output(tmp_path):
 def test_a_bag_without_a_summary_gets_a_progress_bar_by_bytes(tmp_path, monkeypatch):
     import sys
     from support.mcap_files import write_mcap
-    from wbk_ros.bag import progress, run as bag_run
-    from wbk_ros.bag.main import parse_args
+    from wbk_ros.bag.run import driver as bag_run, progress
+    from wbk_ros.bag.cli import parse_args
     bag = write_mcap(tmp_path / 'cut.mcap', motion(TALOS_MODEL, 100),
                      robot_urdf(TALOS).read_text(), summary=False)
     monkeypatch.setattr(sys.stderr, 'isatty', lambda: True, raising=False)

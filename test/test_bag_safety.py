@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 from support.bag_files import read_bag
 from test_bag import run, talos_bag
-from wbk_ros.bag import run as bag_run
+from wbk_ros.bag.run import driver as bag_run
 
 
 def one_line(capsys) -> str:

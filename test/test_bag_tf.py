@@ -10,8 +10,8 @@ from std_msgs.msg import String
 from support.bag_files import motion, read_bag, write_bag
 from support.robots import robot_urdf, TALOS
 from test_bag import run
-from wbk_ros.bag import tf
-from wbk_ros.bag.sink import TYPESTORE
+from wbk_ros.bag.output import tf
+from wbk_ros.bag.output.sink import TYPESTORE
 from wbk_ros.core import RobotModel
 from wbk_ros.wire.tf_template import TransformsTemplate
 import yaml

@@ -30,8 +30,9 @@ class Block:
         if name in ("rclpy.node", "rclpy.executors") or name.startswith("wbk_ros.node"):
             raise ImportError(name + " is blocked in this test")
 sys.meta_path.insert(0, Block())
-import wbk_ros.wire.inputs, wbk_ros.wire.templates, wbk_ros.pipeline.processor
-import wbk_ros.pipeline.diagnostics, wbk_ros.bag.main, wbk_ros.bag.run, wbk_ros.demo.record
+import wbk_ros.wire.inputs, wbk_ros.wire.templates, wbk_ros.pipeline.ingest.processor
+import wbk_ros.pipeline.health.diagnostics, wbk_ros.bag.cli, wbk_ros.bag.run.driver
+import wbk_ros.demo.record
 assert not any(m in sys.modules for m in ("rclpy.node", "rclpy.executors"))
 print("layers ok")
 """

@@ -11,7 +11,7 @@ from support.kinematics_reference import EPS, expected_twists, placement, random
 from support.lesson_recursion import Tree
 from support.robots import robot_urdf, SOLO12, TALOS
 from wbk_ros.core import WholeBodyKinematics
-from wbk_ros.core.support import signed_distance, support_polygon
+from wbk_ros.core.support_polygon import signed_distance, support_polygon
 
 TALOS_TASKS = ('gripper_left_base_link', 'gripper_right_base_link', 'left_sole_link')
 FRAMES = ('LOCAL', 'LOCAL_WORLD_ALIGNED', 'WORLD')

@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """The parameter specs and the defaults file that documents them."""
 from support.robots import PACKAGE_DIR
-from wbk_ros.pipeline.config import SPECS
+from wbk_ros.pipeline.config.parameters import SPECS
 import yaml
 
 

@@ -22,10 +22,10 @@ from wbk_ros.core.contacts import (
     UNKNOWN,
     UNMEASURED_VARIANCE,
 )
-from wbk_ros.pipeline.config import config_from_values
-from wbk_ros.pipeline.diagnostics import OK, take_snapshot, WARN
-from wbk_ros.pipeline.logs import ThrottledLog
-from wbk_ros.pipeline.processor import InputProcessor
+from wbk_ros.pipeline.config.parameters import config_from_values
+from wbk_ros.pipeline.health.diagnostics import OK, take_snapshot, WARN
+from wbk_ros.pipeline.ingest.logs import ThrottledLog
+from wbk_ros.pipeline.ingest.processor import InputProcessor
 
 DEMO = RobotModel.from_file(DEMO_URDF)
 SOLES = ('l_sole', 'r_sole')

@@ -9,14 +9,14 @@ from support.bag_files import motion, read_bag, write_bag
 from support.messages import joint_state, odometry
 from support.recording_sink import RecordingSink
 from support.robots import DEMO_URDF, robot_urdf, TALOS
-from wbk_ros.bag.main import parse_args
-from wbk_ros.bag.run import BagRun
-from wbk_ros.bag.run_events import RunEvents
+from wbk_ros.bag.cli import parse_args
+from wbk_ros.bag.run.driver import BagRun
+from wbk_ros.bag.run.events import RunEvents
 from wbk_ros.core import RobotModel
-from wbk_ros.pipeline.config import config_from_values
-from wbk_ros.pipeline.events import ProcessorListener
-from wbk_ros.pipeline.logs import ThrottledLog
-from wbk_ros.pipeline.processor import InputProcessor
+from wbk_ros.pipeline.config.parameters import config_from_values
+from wbk_ros.pipeline.ingest.events import ProcessorListener
+from wbk_ros.pipeline.ingest.logs import ThrottledLog
+from wbk_ros.pipeline.ingest.processor import InputProcessor
 
 MODEL = RobotModel.from_file(DEMO_URDF)
 POSE = [0.0, 0.0, 0.9, 0.0, 0.0, 0.0, 1.0]

@@ -10,9 +10,9 @@ from support.messages import joint_state, odometry
 from support.recording_sink import RecordingSink
 from support.robots import DEMO_URDF
 from wbk_ros.core import RobotModel, RobotState, state as state_module
-from wbk_ros.pipeline.config import config_from_values
-from wbk_ros.pipeline.logs import ThrottledLog
-from wbk_ros.pipeline.processor import InputProcessor
+from wbk_ros.pipeline.config.parameters import config_from_values
+from wbk_ros.pipeline.ingest.logs import ThrottledLog
+from wbk_ros.pipeline.ingest.processor import InputProcessor
 from wbk_ros.wire.inputs import JointStateReader
 
 MODEL = RobotModel.from_file(DEMO_URDF)

@@ -16,12 +16,12 @@ from support.recording_sink import RecordingSink
 from support.robots import DEMO_URDF
 from visualization_msgs.msg import Marker, MarkerArray
 from wbk_ros.core import RobotModel
-from wbk_ros.core.support import support_polygon
-from wbk_ros.pipeline.config import config_from_values, config_values
-from wbk_ros.pipeline.diagnostics import take_snapshot
-from wbk_ros.pipeline.logs import ThrottledLog
-from wbk_ros.pipeline.markers import GREEN, GREY, RED
-from wbk_ros.pipeline.processor import InputProcessor
+from wbk_ros.core.support_polygon import support_polygon
+from wbk_ros.pipeline.config.parameters import config_from_values, config_values
+from wbk_ros.pipeline.encode.markers import GREEN, GREY, RED
+from wbk_ros.pipeline.health.diagnostics import take_snapshot
+from wbk_ros.pipeline.ingest.logs import ThrottledLog
+from wbk_ros.pipeline.ingest.processor import InputProcessor
 
 DEMO = RobotModel.from_file(DEMO_URDF)
 SOLES = ['l_sole', 'r_sole']

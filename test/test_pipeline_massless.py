@@ -12,12 +12,12 @@ from support.messages import joint_state, odometry
 from support.recording_sink import RecordingSink
 from support.robots import DEMO_URDF
 from visualization_msgs.msg import MarkerArray
-from wbk_ros.bag.main import main as wbk_bag
+from wbk_ros.bag.cli import main as wbk_bag
 from wbk_ros.core import ConfigError, RobotModel
-from wbk_ros.pipeline.config import config_from_values
-from wbk_ros.pipeline.diagnostics import take_snapshot
-from wbk_ros.pipeline.logs import ThrottledLog
-from wbk_ros.pipeline.processor import InputProcessor
+from wbk_ros.pipeline.config.parameters import config_from_values
+from wbk_ros.pipeline.health.diagnostics import take_snapshot
+from wbk_ros.pipeline.ingest.logs import ThrottledLog
+from wbk_ros.pipeline.ingest.processor import InputProcessor
 
 MASSLESS = re.sub(r'<inertial>.*?</inertial>', '', DEMO_URDF.read_text(), flags=re.S)
 MODEL = RobotModel.from_xml(MASSLESS)

@@ -9,10 +9,10 @@ from support.messages import joint_state, odometry
 from support.recording_sink import RecordingSink
 from support.robots import DEMO_URDF
 from wbk_ros.core import RobotModel
-from wbk_ros.pipeline.config import config_from_values, config_values
-from wbk_ros.pipeline.diagnostics import take_snapshot, WARN
-from wbk_ros.pipeline.logs import ThrottledLog
-from wbk_ros.pipeline.processor import InputProcessor
+from wbk_ros.pipeline.config.parameters import config_from_values, config_values
+from wbk_ros.pipeline.health.diagnostics import take_snapshot, WARN
+from wbk_ros.pipeline.ingest.logs import ThrottledLog
+from wbk_ros.pipeline.ingest.processor import InputProcessor
 
 MODEL = RobotModel.from_file(DEMO_URDF)
 LEGS = [n for n in MODEL.joint_names if n.startswith(('l_', 'r_'))]

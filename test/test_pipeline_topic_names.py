@@ -3,8 +3,8 @@
 """Frame names become valid topic tokens the documented way."""
 import pytest
 from rclpy.validate_topic_name import validate_topic_name
-from wbk_ros.pipeline.outputs import contact_twist
-from wbk_ros.pipeline.topic_names import topic_token
+from wbk_ros.pipeline.encode.outputs import contact_twist
+from wbk_ros.pipeline.encode.topic_names import topic_token
 
 
 @pytest.mark.parametrize('frame, token', [

@@ -20,7 +20,7 @@ from test_pipeline_contacts import (
 )
 from wbk_ros.core import RobotModel
 from wbk_ros.core.contacts import IN_CONTACT, NOT_IN_CONTACT, UNKNOWN
-from wbk_ros.pipeline.diagnostics import STALE, take_snapshot, WARN
+from wbk_ros.pipeline.health.diagnostics import STALE, take_snapshot, WARN
 
 DEMO = RobotModel.from_file(DEMO_URDF)
 

@@ -20,9 +20,9 @@ from support.kinematics_reference import random_state
 from support.messages import joint_state_of, odometry
 from support.recording_sink import RecordingSink
 from wbk_ros.core import WholeBodyKinematics
-from wbk_ros.pipeline.config import config_from_values
-from wbk_ros.pipeline.logs import ThrottledLog
-from wbk_ros.pipeline.processor import InputProcessor
+from wbk_ros.pipeline.config.parameters import config_from_values
+from wbk_ros.pipeline.ingest.logs import ThrottledLog
+from wbk_ros.pipeline.ingest.processor import InputProcessor
 from wbk_ros.wire import conversions
 from wbk_ros.wire.cdr import LayoutError, STAMP, STAMP_BYTES
 from wbk_ros.wire.diagnostic_cdr import diagnostic_array_cdr

@@ -9,7 +9,7 @@ from rclpy.serialization import serialize_message
 from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 from std_msgs.msg import String
 from support.messages import joint_state, odometry
-from wbk_ros.bag.sink import TYPESTORE
+from wbk_ros.bag.output.sink import TYPESTORE
 
 START_S = 100.0
 """Log time and stamp of the first joint state [s]."""

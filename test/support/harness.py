@@ -18,7 +18,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, String
 
 from wbk_ros.node import WbkNode
-from wbk_ros.pipeline.events import ProcessorListener
+from wbk_ros.pipeline.ingest.events import ProcessorListener
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)

@@ -7,7 +7,7 @@ import struct
 from mcap.writer import CompressionType, Writer
 from rclpy.serialization import serialize_message
 from std_msgs.msg import String
-from wbk_ros.bag.sink import TYPESTORE
+from wbk_ros.bag.output.sink import TYPESTORE
 
 TYPES = {'/odom': 'nav_msgs/msg/Odometry', '/joint_states': 'sensor_msgs/msg/JointState',
          '/robot_description': 'std_msgs/msg/String'}

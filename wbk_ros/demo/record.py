@@ -12,7 +12,7 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
-from wbk_ros.bag.sink import TYPESTORE
+from wbk_ros.bag.output.sink import TYPESTORE
 from wbk_ros.core import RobotModel
 from wbk_ros.demo.gait import SteppingGait
 from wbk_ros.demo.messages import (

@@ -20,11 +20,11 @@ from wbk_ros.core import ConfigError, ContactDetection, FrameError, ModelError, 
 from wbk_ros.node import parameters
 from wbk_ros.node.publisher_sink import PublisherSink
 from wbk_ros.node.qos import INPUT_QOS, INPUT_QOS_OVERRIDES, LATCHED_QOS
-from wbk_ros.pipeline import outputs
-from wbk_ros.pipeline.config import config_from_values, FIT_PARAMETERS, SPEC
-from wbk_ros.pipeline.diagnostics import diagnostics_message, take_snapshot
-from wbk_ros.pipeline.processor import check_fits, DOES_NOT_FIT, guarded, InputProcessor
-from wbk_ros.pipeline.topic_names import wrench_topic
+from wbk_ros.pipeline.config.parameters import config_from_values, FIT_PARAMETERS, SPEC
+from wbk_ros.pipeline.encode import outputs
+from wbk_ros.pipeline.encode.topic_names import wrench_topic
+from wbk_ros.pipeline.health.diagnostics import diagnostics_message, take_snapshot
+from wbk_ros.pipeline.ingest.processor import check_fits, DOES_NOT_FIT, guarded, InputProcessor
 from wbk_ros.wire.diagnostic_cdr import diagnostic_array_cdr
 
 DIAGNOSTICS_PERIOD = 1.0

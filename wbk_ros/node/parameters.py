@@ -16,7 +16,8 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from wbk_ros.core import ConfigError
-from wbk_ros.pipeline.config import coerce, Config, config_from_values, Kind, SPEC, SPECS
+from wbk_ros.pipeline.config.parameters import (
+    coerce, Config, config_from_values, Kind, SPEC, SPECS)
 
 PARAMETER_TYPE = {Kind.STRING: Parameter.Type.STRING, Kind.BOOL: Parameter.Type.BOOL,
                   Kind.DOUBLE: Parameter.Type.DOUBLE,

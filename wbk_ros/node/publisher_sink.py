@@ -5,7 +5,7 @@
 from rclpy.node import Node
 
 from wbk_ros.node.qos import LATCHED_QOS, OUTPUT_QOS
-from wbk_ros.pipeline.outputs import Output, Sender
+from wbk_ros.pipeline.encode.outputs import Output, Sender
 
 
 class PublisherSink:

@@ -1,0 +1,254 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Where the output bag is serialized and compressed: here, or in a process of its own.
+
+rosbags' writer spends as long per message as the pipeline does, and in Python: on a machine
+with two cores `ProcessWriter` runs it in a child process that receives the held messages in
+batches through shared memory, so the pipeline and the writer each take a core. Both make the
+same calls on a rosbags `Writer` in the same order, so the bytes of the bag are the same
+either way. Where shared memory lacks the room (a container's small /dev/shm), the bag is
+written here.
+"""
+
+import multiprocessing
+from multiprocessing import shared_memory
+from pathlib import Path
+import shutil
+import signal
+import struct
+
+from rosbags.typesys import TypesysError
+
+from wbk_ros.bag.output.mcap_storage import BagWriter
+from wbk_ros.bag.output.sink import TYPESTORE, UNKNOWN_HASH
+
+
+def add_connection(writer: BagWriter, topic: str, msgtype: str, definition: str, qos: tuple):
+    """Add a connection: rosbags' typestore definition, else the input's `definition`."""
+    try:
+        return writer.add_connection(topic, msgtype, typestore=TYPESTORE,
+                                     offered_qos_profiles=qos)
+    except TypesysError:
+        return writer.add_connection(topic, msgtype, msgdef=definition, rihs01=UNKNOWN_HASH,
+                                     offered_qos_profiles=qos)
+
+
+class LocalWriter:
+    """
+    A rosbags Writer in this process, given messages held in batches.
+
+    Writers take `put(connection, bytes)` at the current `log_ns` (or `put_at` another), copy
+    the bytes at once (a message buffer is written again by the next update), and write what
+    they hold on `flush()`, in the order it was put; `held` counts what they hold.
+    """
+
+    def __init__(self, path: Path, storage_plugin):
+        self._writer = BagWriter(path, version=BagWriter.VERSION_LATEST,
+                                 storage_plugin=storage_plugin)
+        self._writer.open()
+        self.log_ns = 0
+        """The log time `put` writes at."""
+        self._held: list = []
+        """(connection, log time, bytes) not yet written."""
+
+    @property
+    def held(self) -> int:
+        """Return how many messages are put and not yet written."""
+        return len(self._held)
+
+    def add_connection(self, topic: str, msgtype: str, definition: str = '', qos: tuple = ()):
+        """Add a topic; return the handle its messages are written with."""
+        return add_connection(self._writer, topic, msgtype, definition, qos)
+
+    def put(self, connection, data) -> None:
+        """Hold a copy of `data` to write on `connection` at `log_ns`."""
+        self._held.append((connection, self.log_ns, bytes(data)))
+
+    def put_at(self, connection, log_ns: int, data) -> None:
+        """Hold a copy of `data` to write on `connection` at `log_ns`."""
+        self._held.append((connection, log_ns, bytes(data)))
+
+    def flush(self) -> None:
+        """Write every held message, in order."""
+        write = self._writer.write
+        for connection, log_ns, data in self._held:
+            write(connection, log_ns, data)
+        self._held.clear()
+
+    def close(self) -> None:
+        """Write what is held and finish the bag."""
+        self.flush()
+        self._writer.close()
+
+
+SLAB_BYTES = 8 << 20
+"""Bytes of one shared-memory slab: about two batches of held messages (4096 are ~4 MB)."""
+SHARED_MEMORY = Path('/dev/shm')
+SLABS = 3
+"""Slabs in turn: the writer empties one while the pipeline fills the next."""
+ENTRY = struct.Struct('4q')
+"""A slab's message: connection index, log time, offset and size."""
+
+
+class ProcessWriter:
+    """
+    A rosbags Writer in a child process, fed batches of held messages (LocalWriter's calls).
+
+    Each message put is copied straight into a shared-memory slab and only (connection, log
+    time, offset, size) go through the pipe, a slab at a time: pickling and piping every byte
+    cost the pipeline a fifth of its time. The child says when it has written a slab, and the
+    slab is filled again only then; a message larger than a slab goes through the pipe whole.
+    """
+
+    def __init__(self, path: Path, storage_plugin):
+        context = multiprocessing.get_context('fork')
+        self._slabs = [shared_memory.SharedMemory(create=True, size=SLAB_BYTES)
+                       for _ in range(SLABS)]
+        self._busy = [False] * SLABS
+        self._next = 0
+        self._pipe, child = context.Pipe()
+        self._process = context.Process(target=_serve, args=(child, path, storage_plugin,
+                                                             self._slabs), daemon=True)
+        self._process.start()
+        child.close()
+        self._count = 0
+        self._closed = False
+        self.log_ns = 0
+        """The log time `put` writes at."""
+        self._slab = self._free_slab()
+        self._view = self._slabs[self._slab].buf
+        self._at = 0
+        """Bytes of the current slab filled."""
+        self._entries = bytearray()
+        """ENTRY of each message of the current slab, in a row: piped as one block of bytes,
+        where a list of tuples took pickle calls for each."""
+
+    @property
+    def held(self) -> int:
+        """Return how many messages are put and not yet sent to the child."""
+        return len(self._entries) // ENTRY.size
+
+    def add_connection(self, topic: str, msgtype: str, definition: str = '', qos: tuple = ()):
+        """Add a topic in the child; return its index there."""
+        self._pipe.send(('connection', topic, msgtype, definition, qos))
+        self._count += 1
+        return self._count - 1
+
+    def put(self, connection: int, data) -> None:
+        """Copy `data` into the slab, to write on `connection` at `log_ns`."""
+        at = self._at
+        end = at + len(data)
+        if end > SLAB_BYTES:
+            self.put_at(connection, self.log_ns, data)
+            return
+        self._view[at:end] = data
+        self._entries += ENTRY.pack(connection, self.log_ns, at, end - at)
+        self._at = end
+
+    def put_at(self, connection: int, log_ns: int, data) -> None:
+        """Copy `data` into the slab (the next one if it is full), to write at `log_ns`."""
+        size = len(data)
+        if size > SLAB_BYTES:
+            self.flush()
+            self._pipe.send(('write', [(connection, log_ns, bytes(data))]))
+            return
+        if self._at + size > SLAB_BYTES:
+            self.flush()
+        self._view[self._at:self._at + size] = data
+        self._entries += ENTRY.pack(connection, log_ns, self._at, size)
+        self._at += size
+
+    def flush(self) -> None:
+        """Send the current slab's messages to the child, which writes them; take the next."""
+        if not self._entries:
+            return
+        self._busy[self._slab] = True
+        self._pipe.send(('slab', self._slab, self._entries))
+        self._slab = self._free_slab()
+        self._view = self._slabs[self._slab].buf
+        self._at, self._entries = 0, bytearray()
+
+    def _free_slab(self) -> int:
+        """Return the next slab, once the child has written what it held."""
+        slab = self._next
+        while self._busy[slab]:
+            kind, written = self._pipe.recv()
+            if kind == 'error':
+                raise OSError(f'writing the output bag failed: {written}')
+            self._busy[written] = False
+        self._next = (slab + 1) % SLABS
+        return slab
+
+    def close(self) -> None:
+        """Finish the bag in the child and wait for it; OSError with its reason if it failed."""
+        if self._closed:
+            return
+        self._closed = True
+        self._view = None
+        try:
+            if self._entries:
+                self._pipe.send(('slab', self._slab, self._entries))
+            self._pipe.send(('close',))
+            error = None
+            while True:
+                kind, value = self._pipe.recv()
+                if kind != 'written':
+                    error = value
+                    break
+        except (EOFError, OSError) as failure:
+            error = f'the writer process ended: {failure}'
+        self._process.join()
+        for slab in self._slabs:
+            slab.close()
+            slab.unlink()
+        if error is not None:
+            raise OSError(f'writing the output bag failed: {error}')
+
+
+def _serve(pipe, path: Path, storage_plugin, slabs: list) -> None:
+    """
+    Run in the child: make the calls the parent sends, say each slab written, the close.
+
+    A message is handed to rosbags as a view of its slab: both storages copy it at once (into
+    the MCAP chunk; sqlite3 binds it transient), before the slab is said written.
+    """
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    connections = []
+    writer = BagWriter(path, version=BagWriter.VERSION_LATEST, storage_plugin=storage_plugin)
+    try:
+        writer.open()
+        write = writer.write
+        while True:
+            request = pipe.recv()
+            if request[0] == 'connection':
+                connections.append(add_connection(writer, *request[1:]))
+            elif request[0] == 'slab':
+                view = slabs[request[1]].buf
+                for index, log_ns, at, size in ENTRY.iter_unpack(request[2]):
+                    write(connections[index], log_ns, view[at:at + size])
+                pipe.send(('written', request[1]))
+            elif request[0] == 'write':
+                for index, log_ns, data in request[1]:
+                    write(connections[index], log_ns, data)
+            else:
+                break
+        writer.close()
+        pipe.send(('closed', None))
+    except Exception as failure:  # noqa: B902 - the parent says it in one line
+        pipe.send(('error', f'{type(failure).__name__}: {failure}'))
+
+
+def bag_writer(path: Path, storage_plugin, jobs: int):
+    """Return the writer of the output bag: in a process of its own where two cores may work."""
+    if jobs > 1 and _room_for_slabs():
+        return ProcessWriter(path, storage_plugin)
+    return LocalWriter(path, storage_plugin)
+
+
+def _room_for_slabs() -> bool:
+    """Tell whether shared memory holds the slabs twice over (a full one ends in SIGBUS)."""
+    try:
+        return shutil.disk_usage(SHARED_MEMORY).free >= 2 * SLABS * SLAB_BYTES
+    except OSError:
+        return False

@@ -1,0 +1,204 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""The node's parameters as data: specs, coercion of what ROS tools send, and validation."""
+
+from array import array
+from dataclasses import dataclass
+import enum
+from typing import Any, Mapping
+
+from wbk_ros.core import (
+    ConfigError,
+    ContactDetection,
+    ContactModel,
+    parse_contact_detection,
+    parse_contact_model,
+    parse_reference_frame,
+)
+from wbk_ros.pipeline.encode.topic_names import topic_token
+
+
+class Kind(enum.Enum):
+    """The type a parameter holds, as its refusals name it."""
+
+    STRING = 'string'
+    BOOL = 'bool'
+    DOUBLE = 'double'
+    STRING_LIST = 'string list'
+
+
+@dataclass(frozen=True)
+class ParameterSpec:
+    """One parameter: its type, default and description."""
+
+    name: str
+    kind: Kind
+    default: Any
+    description: str
+    read_only: bool = False
+
+
+SPECS = (
+    ParameterSpec('robot_description', Kind.STRING, '',
+                  'URDF XML; "" = urdf_path, else the robot_description topic'),
+    ParameterSpec('urdf_path', Kind.STRING, '',
+                  'URDF file read at start-up when robot_description is ""', read_only=True),
+    ParameterSpec('floating_base', Kind.BOOL, True,
+                  'free-flyer root fed by odom; false = fixed base', read_only=True),
+    ParameterSpec('base_frame', Kind.STRING, '',
+                  'odometry child frame, fixed to the root; "" = URDF root'),
+    ParameterSpec('world_frame', Kind.STRING, '',
+                  'frame of the outputs; "" = odom header.frame_id, else odom'),
+    ParameterSpec('links', Kind.STRING_LIST, (), 'links published; [] = all links'),
+    ParameterSpec('contact_frames', Kind.STRING_LIST, (), 'frames in rigid contact'),
+    ParameterSpec('contact_model', Kind.STRING, 'point',
+                  '"point" (3 rows per contact) or "surface" (6 rows)'),
+    ParameterSpec('reference_frame', Kind.STRING, 'LOCAL_WORLD_ALIGNED',
+                  'residual and Jacobian frame: LOCAL_WORLD_ALIGNED, LOCAL or WORLD'),
+    ParameterSpec('publish_rate', Kind.DOUBLE, 0.0, 'output rate [Hz]; 0 = on each joint state'),
+    ParameterSpec('odom_timeout', Kind.DOUBLE, 0.1,
+                  '|odometry age| [s] vs the joint state above which inputs warn'),
+    ParameterSpec('slip_threshold', Kind.DOUBLE, 0.05,
+                  'contact velocity norm [m/s] above which contacts warn'),
+    ParameterSpec('publish_jacobians', Kind.BOOL, False,
+                  'also publish the stacked contact Jacobian'),
+    ParameterSpec('require_all_joints', Kind.BOOL, True,
+                  'publish only once every movable joint has arrived'),
+    ParameterSpec('contact_detection', Kind.STRING, 'fixed',
+                  'stance of each contact: "fixed" (always), "wrench" or "effort"'),
+    ParameterSpec('contact_force_on', Kind.DOUBLE, 0.0,
+                  'normal force [N] above which a contact is in contact; 0 = m g / (2 n)'),
+    ParameterSpec('contact_force_off', Kind.DOUBLE, 0.0,
+                  'normal force [N] below which a contact leaves contact; 0 = m g / (4 n)'),
+    ParameterSpec('publish_leg_odometry', Kind.BOOL, False,
+                  'publish the base twist that brings the stance contacts to rest'),
+    ParameterSpec('task_frames', Kind.STRING_LIST, (),
+                  'frames whose pose, twist (and Jacobian) are published for controllers'),
+    ParameterSpec('publish_drift', Kind.BOOL, False,
+                  'also publish Jdot v of the contacts and task frames'),
+    ParameterSpec('publish_momentum', Kind.BOOL, False,
+                  'also publish the centroidal angular momentum (and its matrix)'),
+    ParameterSpec('markers_rate', Kind.DOUBLE, 30.0, 'RViz markers rate [Hz]; 0 = off'),
+)
+SPEC = {spec.name: spec for spec in SPECS}
+NON_NEGATIVE = ('publish_rate', 'odom_timeout', 'slip_threshold', 'contact_force_on',
+                'contact_force_off', 'markers_rate')
+FRAME_PARAMETERS = ('base_frame', 'links', 'contact_frames', 'task_frames')
+"""Parameters that name frames of the model, checked against it."""
+FIT_PARAMETERS = (*FRAME_PARAMETERS, 'contact_detection', 'contact_force_on',
+                  'contact_force_off')
+"""Parameters checked against the model: its frames, and its mass for derived thresholds."""
+
+
+@dataclass(frozen=True)
+class Config:
+    """Validated parameter values."""
+
+    robot_description: str
+    urdf_path: str
+    floating_base: bool
+    base_frame: str
+    world_frame: str
+    links: tuple
+    contact_frames: tuple
+    contact_model: ContactModel
+    reference_frame: str
+    publish_rate: float
+    odom_timeout: float
+    slip_threshold: float
+    publish_jacobians: bool
+    require_all_joints: bool
+    contact_detection: ContactDetection
+    contact_force_on: float
+    contact_force_off: float
+    publish_leg_odometry: bool
+    task_frames: tuple
+    publish_drift: bool
+    publish_momentum: bool
+    markers_rate: float
+
+
+def coerce(name: str, value: Any) -> Any:
+    """
+    Return `value` as parameter `name` holds it; ConfigError naming the expected type if unfit.
+
+    What the `ros2` command line and YAML send: an integer for a double (`50`), an empty list
+    of any element type for a string list (`[]` arrives as a bool array, or from a params file
+    as no value at all), and no value for the default.
+    """
+    spec = SPEC.get(name)
+    if spec is None:
+        raise ConfigError(f'unknown parameter "{name}"')
+    if value is None:
+        return spec.default
+    kind = spec.kind
+    if kind is Kind.DOUBLE and isinstance(value, (int, float)) and not isinstance(value, bool):
+        return float(value)
+    if kind is Kind.STRING and isinstance(value, str) or kind is Kind.BOOL and isinstance(
+            value, bool):
+        return value
+    if kind is Kind.STRING_LIST and isinstance(value, (list, tuple, array)):
+        if all(isinstance(item, str) for item in value):
+            return tuple(value)
+    raise ConfigError(f'parameter "{name}" must be a {kind.value}, got {_described(value)}')
+
+
+def config_from_values(values: Mapping[str, Any]) -> Config:
+    """Validate parameter values (defaults for those not given) into a Config."""
+    merged = {spec.name: spec.default for spec in SPECS}
+    merged.update({name: coerce(name, value) for name, value in values.items()})
+    for name in NON_NEGATIVE:
+        if not merged[name] >= 0.0:
+            raise ConfigError(f'parameter "{name}" must be >= 0, got {merged[name]}')
+    for name, parse in (('contact_model', parse_contact_model),
+                        ('reference_frame', parse_reference_frame),
+                        ('contact_detection', parse_contact_detection)):
+        try:
+            parse(merged[name])
+        except ConfigError as error:
+            raise ConfigError(f'parameter "{name}": {error}') from None
+    for name in ('contact_frames', 'task_frames'):
+        _check_unique(name, merged[name])
+    on, off = merged['contact_force_on'], merged['contact_force_off']
+    if on and off and off >= on:
+        raise ConfigError(f'parameter "contact_force_off" ({off:g} N) must be below '
+                          f'"contact_force_on" ({on:g} N)')
+    merged['contact_model'] = parse_contact_model(merged['contact_model'])
+    merged['contact_detection'] = parse_contact_detection(merged['contact_detection'])
+    return Config(**merged)
+
+
+def config_values(config: Config) -> dict:
+    """Return a Config as the parameter values it was made from (enums by their names)."""
+    values = dict(vars(config))
+    values['contact_model'] = config.contact_model.name.lower()
+    values['contact_detection'] = config.contact_detection.value
+    return values
+
+
+def _check_unique(parameter: str, frames: tuple) -> None:
+    """Refuse a frame named twice."""
+    for i, frame in enumerate(frames):
+        if frame in frames[:i]:
+            raise ConfigError(f'parameter "{parameter}" names "{frame}" twice')
+
+
+def check_tokens(config: Config) -> None:
+    """Refuse two contact or task frames whose topic tokens collide: they would share a topic."""
+    _check_tokens('contact_frames', config.contact_frames)
+    _check_tokens('task_frames', config.task_frames)
+
+
+def _check_tokens(parameter: str, frames: tuple) -> None:
+    seen = {}
+    for frame in frames:
+        token = topic_token(frame)
+        if token in seen:
+            raise ConfigError(f'parameter "{parameter}": "{seen[token]}" and "{frame}" '
+                              f'both become topic token "{token}"')
+        seen[token] = frame
+
+
+def _described(value: Any) -> str:
+    text = repr(value)
+    return f'{type(value).__name__} {text if len(text) <= 60 else text[:57] + "..."}'
