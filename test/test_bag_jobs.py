@@ -10,7 +10,7 @@ import pytest
 from support.bag_files import read_bag
 from test_bag import run, talos_bag
 from wbk_ros.bag.input import read_ahead
-from wbk_ros.bag.input.messages import Record
+from wbk_ros.bag.input.messages import BagMessage
 from wbk_ros.bag.output import writers
 from wbk_ros.bag.run.driver import STORAGES
 
@@ -83,7 +83,7 @@ def test_the_read_ahead_pipe_holds_a_batch_where_the_system_allows(monkeypatch):
     widen = read_ahead._widen
     monkeypatch.setattr(read_ahead, '_widen', lambda pipe: (widen(pipe), seen.append(
         fcntl.fcntl(pipe.fileno(), fcntl.F_GETPIPE_SZ))))
-    records = [Record('/joint_states', 'sensor_msgs/msg/JointState', i, bytes(900))
+    records = [BagMessage('/joint_states', 'sensor_msgs/msg/JointState', i, bytes(900))
                for i in range(3 * read_ahead.BATCH)]
     assert list(read_ahead.read_ahead(lambda: iter(records))) == records
     allowed = int(Path('/proc/sys/fs/pipe-max-size').read_text())

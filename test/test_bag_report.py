@@ -3,7 +3,7 @@
 """The report's numbers, taken update by update in memory that does not grow with the bag."""
 import numpy as np
 import pytest
-from wbk_ros.bag.report.run_report import COLUMNS, LISTED_EVENTS, RunRecord, summary_lines
+from wbk_ros.bag.report.run_report import COLUMNS, LISTED_EVENTS, RunTally, summary_lines
 
 MS = 1_000_000
 
@@ -16,7 +16,7 @@ def feed(record, start_ns, count, speed=0.0, states=(1, 1), step_ns=MS):
 
 
 def test_memory_stays_flat_for_any_length():
-    record = RunRecord(('l', 'r'), 0.05, 3)
+    record = RunTally(('l', 'r'), 0.05, 3)
     feed(record, 0, 5000)
     shapes = (record.plot.low.shape, record.plot.standing.shape)
     feed(record, 5000 * MS, 45_000, step_ns=10 * MS)
@@ -27,7 +27,7 @@ def test_memory_stays_flat_for_any_length():
 
 
 def test_a_gap_is_no_time_in_contact_and_empty_in_the_plot():
-    record = RunRecord(('l', 'r'), 0.05, 3, gap_s=0.1)
+    record = RunTally(('l', 'r'), 0.05, 3, gap_s=0.1)
     feed(record, 0, 1001)
     feed(record, 3_000 * MS, 1001)
     record.close()
@@ -37,7 +37,7 @@ def test_a_gap_is_no_time_in_contact_and_empty_in_the_plot():
 
 
 def test_slip_events_are_counted_beyond_those_listed():
-    record = RunRecord(('l', 'r'), 0.05, 3)
+    record = RunTally(('l', 'r'), 0.05, 3)
     for n in range(15):
         feed(record, n * 100 * MS, 10, speed=0.2)
         feed(record, n * 100 * MS + 10 * MS, 10, speed=0.0)

@@ -18,7 +18,9 @@ import sys
 from typing import Optional
 
 from wbk_ros.bag.batch import runner as batch
+from wbk_ros.bag.batch.tasks import IN_BAG_FOLDER, is_batch
 from wbk_ros.bag.run.driver import EXIT_REFUSED, run_one
+from wbk_ros.bag.run.settings import RunSettings
 
 EXIT_INTERRUPTED = 130
 
@@ -42,7 +44,8 @@ def _rate(text: str) -> float:
     return value
 
 
-def parse_args(argv: list) -> argparse.Namespace:
+def parse_args(argv: list) -> RunSettings:
+    """Return the settings the command line asks for; exit 1 with usage where it is unfit."""
     parser = _Parser(prog='wbk_bag', description=__doc__.split('\n\n')[0].strip())
     parser.add_argument('inputs', type=Path, nargs='+', metavar='INPUT',
                         help='rosbag2 directory or .mcap file; several, or a folder of bags, '
@@ -68,11 +71,11 @@ def parse_args(argv: list) -> argparse.Namespace:
     parser.add_argument('--no-copy-inputs', action='store_true',
                         help='leave the input messages out of the output')
     parser.add_argument('--overwrite', action='store_true', help='replace an existing OUTPUT')
-    parser.add_argument('--report', type=Path, nargs='?', const=batch.IN_BAG_FOLDER,
+    parser.add_argument('--report', type=Path, nargs='?', const=IN_BAG_FOLDER,
                         metavar='FILE.png',
                         help='plot per contact |J_c v|, CoM height and velocity (a batch: '
                              "no FILE, each in its bag's folder)")
-    parser.add_argument('--csv', type=Path, nargs='?', const=batch.IN_BAG_FOLDER,
+    parser.add_argument('--csv', type=Path, nargs='?', const=IN_BAG_FOLDER,
                         help='write the per-update numbers the plot shows (a batch: no FILE)')
     parser.add_argument('--jobs', type=int, default=None,
                         help='cores to work on. One bag: 2 reads and writes in processes of '
@@ -83,17 +86,18 @@ def parse_args(argv: list) -> argparse.Namespace:
                              '(none: a local Ray instance of --jobs CPUs)')
     parser.add_argument('--resume', action='store_true',
                         help='a batch: skip the bags whose outputs in OUTPUT are complete')
-    parser.set_defaults(tally=False)
     parser.add_argument('--quiet', action='store_true',
                         help='no progress bar, warnings or summary: only a refusal or damage')
     options = parser.parse_args(argv)
     if options.jobs is not None and options.jobs < 1:
         parser.error(f'--jobs must be at least 1, got {options.jobs}')
-    options.batch = batch.is_batch(options.inputs)
-    options.input = options.inputs[0]
+    batch_run = is_batch(options.inputs)
     cores = os.cpu_count() or 1
-    options.jobs = options.jobs or (cores if options.batch else min(2, cores))
-    return options
+    fields = vars(options)
+    fields.update(inputs=tuple(options.inputs), params_file=tuple(options.params_file),
+                  assignments=tuple(options.assignments), batch=batch_run,
+                  jobs=options.jobs or (cores if batch_run else min(2, cores)))
+    return RunSettings(**fields)
 
 
 def main(args: Optional[list] = None) -> int:
@@ -116,14 +120,14 @@ def main(args: Optional[list] = None) -> int:
         logger.removeHandler(handler)
 
 
-def _run(options: argparse.Namespace) -> int:
+def _run(options: RunSettings) -> int:
     for name in ('ray', 'resume'):
         if getattr(options, name) not in (None, False):
             print(f'wbk_bag: --{name} is for a batch (several bags, or a folder of them)',
                   file=sys.stderr)
             return EXIT_REFUSED
     for name in ('report', 'csv'):
-        if getattr(options, name) == batch.IN_BAG_FOLDER:
+        if getattr(options, name) == IN_BAG_FOLDER:
             print(f'wbk_bag: --{name} needs a FILE for one bag', file=sys.stderr)
             return EXIT_REFUSED
     code, line, _ = run_one(options)

@@ -16,15 +16,19 @@ from rclpy.qos import QoSPolicyKind
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
-from wbk_ros.core import ConfigError, ContactDetection, FrameError, ModelError, RobotModel
+from wbk_ros.core import ConfigError, ContactDetection, FrameError, ModelError
 from wbk_ros.node import parameters
 from wbk_ros.node.publisher_sink import PublisherSink
 from wbk_ros.node.qos import INPUT_QOS, INPUT_QOS_OVERRIDES, LATCHED_QOS
-from wbk_ros.pipeline.config.parameters import config_from_values, FIT_PARAMETERS, SPEC
+from wbk_ros.pipeline.config.fits import check_fits, DoesNotFit
+from wbk_ros.pipeline.config.model_source import description_model, model_of
+from wbk_ros.pipeline.config.parameters import (
+    config_from_values, fits_model, Rebuilds, rebuilt_by, SPEC)
 from wbk_ros.pipeline.encode import outputs
 from wbk_ros.pipeline.encode.topic_names import wrench_topic
 from wbk_ros.pipeline.health.diagnostics import diagnostics_message, take_snapshot
-from wbk_ros.pipeline.ingest.processor import check_fits, DOES_NOT_FIT, guarded, InputProcessor
+from wbk_ros.pipeline.ingest.logs import guarded
+from wbk_ros.pipeline.ingest.processor import InputProcessor
 from wbk_ros.wire.diagnostic_cdr import diagnostic_array_cdr
 
 DIAGNOSTICS_PERIOD = 1.0
@@ -117,12 +121,8 @@ class WbkNode(Node):
 
     def _load_model_at_start_up(self) -> None:
         """Model from a parameter or file (errors are fatal), else from the latched topic."""
-        config = self.config
-        if config.robot_description:
-            model = RobotModel.from_xml(config.robot_description, config.floating_base)
-        elif config.urdf_path:
-            model = RobotModel.from_file(config.urdf_path, config.floating_base)
-        else:
+        model = model_of(self.config)
+        if model is None:
             self.create_subscription(String, 'robot_description', self._on_robot_description,
                                      LATCHED_QOS)
             return
@@ -177,15 +177,14 @@ class WbkNode(Node):
             model = self.model
             if 'robot_description' in names and config.robot_description:
                 try:
-                    model = RobotModel.from_xml(config.robot_description, config.floating_base)
+                    model = description_model(config.robot_description, config)
                 except ModelError as error:
                     self.processor.refuse_description(str(error))
                     raise
-            if model is not None and ('robot_description' in names
-                                      or not names.isdisjoint(FIT_PARAMETERS)):
+            if model is not None and fits_model(names):
                 try:
                     check_fits(model, config)
-                except DOES_NOT_FIT as error:
+                except DoesNotFit as error:
                     if 'robot_description' in names:
                         self.processor.refuse_description(f'model "{model.name}": {error}')
                     raise
@@ -207,7 +206,8 @@ class WbkNode(Node):
             self.processor.use_model(model)
         else:
             self.processor.reconfigure(config, names)
-        if 'publish_rate' in names:
+        rebuilds = rebuilt_by(names)
+        if Rebuilds.RATE_TIMER in rebuilds:
             self._set_rate_timer()
-        if not names.isdisjoint(('contact_frames', 'contact_detection')):
+        if Rebuilds.WRENCH_INPUTS in rebuilds:
             self._subscribe_wrenches()

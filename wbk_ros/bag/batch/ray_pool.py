@@ -12,7 +12,7 @@ import logging
 import os
 from typing import Iterator
 
-from wbk_ros.bag.batch.runner import run_bag
+from wbk_ros.bag.batch.tasks import run_bag
 
 INSTALL = ('--ray needs Ray: pip install -r requirements-ray.txt (in a ROS install: '
            'pip install "ray>=2.9")')

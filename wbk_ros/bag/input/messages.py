@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 
-class Record(NamedTuple):
+class BagMessage(NamedTuple):
     """One recorded message: topic, type, log time [ns] and its CDR bytes."""
 
     topic: str

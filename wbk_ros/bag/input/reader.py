@@ -20,7 +20,7 @@ from mcap.data_stream import ReadDataStream
 from mcap.reader import make_reader
 from mcap.records import Channel, Chunk, Message, Schema
 from mcap.stream_reader import breakup_chunk, StreamReader
-from wbk_ros.bag.input.messages import BagDamage, BagError, raise_missing, Record
+from wbk_ros.bag.input.messages import BagDamage, BagError, BagMessage, raise_missing
 from wbk_ros.bag.input.sqlite_bag import SqliteBag
 import yaml
 
@@ -119,7 +119,7 @@ class McapBag:
             end = max(end or 0, statistics.message_end_time)
         return count, ((end - start) * 1e-9 if start is not None else 0.0)
 
-    def records(self, topics: set) -> Iterator[Record]:
+    def messages(self, topics: set) -> Iterator[BagMessage]:
         """Messages of `topics` in log-time order; BagDamage where a file cannot be read on."""
         for file in self.files:
             summary = _summary(file)
@@ -130,7 +130,7 @@ class McapBag:
         raise_missing(self.missing)
 
 
-def _indexed_records(file: Path, summary, topics: set) -> Iterator[Record]:
+def _indexed_records(file: Path, summary, topics: set) -> Iterator[BagMessage]:
     """
     Yield a file's messages in log-time order through its chunk indexes (file order on ties).
 
@@ -162,7 +162,7 @@ def _indexed_records(file: Path, summary, topics: set) -> Iterator[Record]:
             except Exception as error:  # noqa: B902 - every decoding failure is damage
                 raise BagDamage(f'{file.name} after {count} messages (chunk at byte {offset})',
                                 _mcap_reason(error)) from None
-            kept = [(record.log_time, 1, offset, position, Record(
+            kept = [(record.log_time, 1, offset, position, BagMessage(
                 channel[0], channel[1], record.log_time, record.data))
                 for position, record in enumerate(decoded) if isinstance(record, Message)
                 for channel in (channels.get(record.channel_id),)
@@ -176,7 +176,7 @@ def _indexed_records(file: Path, summary, topics: set) -> Iterator[Record]:
                 heapq.heappush(heap, item)
 
 
-def _streamed_records(file: Path, topics: set) -> Iterator[Record]:
+def _streamed_records(file: Path, topics: set) -> Iterator[BagMessage]:
     """Yield a file's messages in file order, record by record, up to where it cannot be read."""
     schemas, channels, count = {}, {}, 0
     with open(file, 'rb') as stream:
@@ -195,7 +195,7 @@ def _streamed_records(file: Path, topics: set) -> Iterator[Record]:
                 channel = channels.get(record.channel_id)
                 count += 1
                 if channel is not None and channel[0] in topics:
-                    yield Record(channel[0], channel[1], record.log_time, record.data)
+                    yield BagMessage(channel[0], channel[1], record.log_time, record.data)
             elif isinstance(record, Schema):
                 schemas[record.id] = record.name
             elif isinstance(record, Channel):
@@ -239,7 +239,7 @@ def _mcap_reason(error: Exception) -> str:
     return f'{type(error).__name__}: {text}'
 
 
-def _in_order(records: Iterator[Record], file: Path) -> Iterator[Record]:
+def _in_order(records: Iterator[BagMessage], file: Path) -> Iterator[BagMessage]:
     """
     Yield records in log-time order within a window of REORDER_WINDOW (file order on ties).
 

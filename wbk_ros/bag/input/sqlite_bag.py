@@ -7,7 +7,7 @@ from pathlib import Path
 import sqlite3
 from typing import Iterator
 
-from wbk_ros.bag.input.messages import BagDamage, raise_missing, Record
+from wbk_ros.bag.input.messages import BagDamage, BagMessage, raise_missing
 
 
 class SqliteBag:
@@ -55,7 +55,7 @@ class SqliteBag:
                 end = last if end is None else max(end, last)
         return count, ((end - start) * 1e-9 if start is not None else 0.0)
 
-    def records(self, topics: set) -> Iterator[Record]:
+    def messages(self, topics: set) -> Iterator[BagMessage]:
         """Messages of `topics` in timestamp order; BagDamage where a row cannot be read."""
         query = self.QUERY.format(', '.join('?' * len(topics)))
         for file in self.files:
@@ -65,7 +65,7 @@ class SqliteBag:
                     for topic, msgtype, log_ns, data in connection.execute(query,
                                                                            tuple(topics)):
                         count += 1
-                        yield Record(topic, msgtype, log_ns, bytes(data))
+                        yield BagMessage(topic, msgtype, log_ns, bytes(data))
             except sqlite3.Error as error:
                 raise BagDamage(f'{file.name} after {count} messages',
                                 f'{type(error).__name__}: {error}') from None

@@ -35,7 +35,7 @@ class OutputPaths:
         self._staging_dir: Optional[Path] = None
 
     def _check_output(self, source: Path, target: Path) -> None:
-        if target == source or target in source.parents or source in target.parents:
+        if overlaps(target, source):
             raise PathRefused(f'output {self.output} is, contains or lies inside the input; '
                               'choose an OUTPUT beside it')
         if target.exists() or target.is_symlink():
@@ -73,6 +73,11 @@ class OutputPaths:
         if self._staging_dir is not None:
             shutil.rmtree(self._staging_dir, ignore_errors=True)
             self._staging_dir = None
+
+
+def overlaps(first: Path, second: Path) -> bool:
+    """Tell whether resolved paths are the same, or one lies inside the other."""
+    return first == second or first in second.parents or second in first.parents
 
 
 def replaceable(path: Path) -> bool:

@@ -32,12 +32,12 @@ def summary_row(name: str, source: str, code: int, line: str, run, seconds: floa
         'duration_s': (last - first) * 1e-9 if first is not None and last else 0.0,
         'updates': run.events.updates, 'joint_states': run.events.joint_states,
         'rejected': dict(run.events.refused)})
-    if run.record is not None:
+    if run.tally is not None:
         row['contacts'] = [
             {'frame': frame, 'in_contact_s': tally.in_contact_s,
              'slip_events': tally.event_count,
              'worst_slip': tally.worst if math.isfinite(tally.worst) else None}
-            for frame, tally in zip(run.record.contact_frames, run.record.tallies)]
+            for frame, tally in zip(run.tally.contact_frames, run.tally.tallies)]
     return row
 
 

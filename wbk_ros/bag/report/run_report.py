@@ -101,7 +101,7 @@ class Decimated:
         return seconds, low, high, self.standing[:used]
 
 
-class RunRecord:
+class RunTally:
     """The numbers of every update, taken in log-time order: CSV rows, tallies, the plot."""
 
     def __init__(self, contact_frames: Sequence[str], slip_threshold: float, rows: int,
@@ -182,7 +182,7 @@ class RunRecord:
             self._csv_path.unlink(missing_ok=True)
 
 
-def summary_lines(record: RunRecord) -> list:
+def summary_lines(record: RunTally) -> list:
     """One line per contact: time in contact, worst stance slip, slip events."""
     lines = []
     for frame, tally in zip(record.contact_frames, record.tallies):
@@ -202,7 +202,7 @@ def panel_count(contact_frames: Sequence[str]) -> int:
     return len(contact_frames) + 2
 
 
-def write_png(record: RunRecord, path: Path) -> None:
+def write_png(record: RunTally, path: Path) -> None:
     """
     Plot |J_c v| per contact on a log axis with slip_threshold, then CoM height and speed.
 

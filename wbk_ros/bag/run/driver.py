@@ -2,7 +2,6 @@
 # SPDX-License-Identifier: Apache-2.0
 """One wbk_bag run: the bag opened, the pipeline set up as the node sets it up, then driven."""
 
-import argparse
 import logging
 import sys
 from typing import Optional
@@ -12,46 +11,43 @@ from rclpy.serialization import deserialize_message, serialize_message
 from rosbags.rosbag2 import StoragePlugin
 from std_msgs.msg import String
 
-from wbk_ros.bag.input.messages import BagDamage, BagError, Record
+from wbk_ros.bag.input.messages import BagDamage, BagError, BagMessage
 from wbk_ros.bag.input.read_ahead import read_ahead
 from wbk_ros.bag.input.reader import open_bag
 from wbk_ros.bag.input.stamp_order import in_stamp_order
 from wbk_ros.bag.output.paths import OutputPaths, PathRefused
-from wbk_ros.bag.output.sink import BagSink, resolve
+from wbk_ros.bag.output.sink import BagSink
 from wbk_ros.bag.output.tf import LATCHED, TF_TYPE, TransformWriter
 from wbk_ros.bag.output.writers import bag_writer
 from wbk_ros.bag.report import run_report as report
-from wbk_ros.bag.run import parameters
 from wbk_ros.bag.run.events import RunEvents
+from wbk_ros.bag.run.plan import (
+    all_wrenches_recorded, config_of, input_topics, INPUT_TYPES, parameter_values, Refused,
+    start_model, wrench_topics)
 from wbk_ros.bag.run.progress import progress_bar
-from wbk_ros.core import ConfigError, ContactDetection, ModelError, RobotModel
+from wbk_ros.bag.run.settings import RunSettings
+from wbk_ros.core import ModelError
 from wbk_ros.core.description import read_description_file
-from wbk_ros.pipeline.config.parameters import Config, config_from_values
+from wbk_ros.pipeline.config.fits import check_fits, DoesNotFit
+from wbk_ros.pipeline.config.model_source import description_model
+from wbk_ros.pipeline.config.parameters import Config
 from wbk_ros.pipeline.encode import outputs
-from wbk_ros.pipeline.encode.topic_names import wrench_topic
 from wbk_ros.pipeline.health.diagnostics import diagnostics_message, take_snapshot
 from wbk_ros.pipeline.ingest.logs import ThrottledLog
-from wbk_ros.pipeline.ingest.processor import check_fits, DOES_NOT_FIT, InputProcessor
+from wbk_ros.pipeline.ingest.processor import InputProcessor
 from wbk_ros.wire.diagnostic_cdr import diagnostic_array_cdr
 
 STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
-INPUT_TYPES = {'joint_states': 'sensor_msgs/msg/JointState', 'odom': 'nav_msgs/msg/Odometry',
-               'robot_description': 'std_msgs/msg/String'}
-WRENCH_TYPE = 'geometry_msgs/msg/WrenchStamped'
 DIAGNOSTICS_PERIOD_NS = 1_000_000_000
 """The node's diagnostics period, in log time."""
 EXIT_REFUSED, EXIT_DAMAGED = 1, 2
 """Exit codes: refused before processing; the bag is damaged (output valid up to there)."""
 
 
-class Refused(Exception):
-    """The run cannot start; the text says why in one line."""
-
-
 class BagRun:
     """Reads the bag in log-time order into an InputProcessor whose Sink is a bag writer."""
 
-    def __init__(self, options: argparse.Namespace, config: Config, bag, topics: dict,
+    def __init__(self, options: RunSettings, config: Config, bag, topics: dict,
                  paths: OutputPaths, notes: tuple = ()):
         self.options = options
         self.notes = notes
@@ -59,7 +55,7 @@ class BagRun:
         self.bag = bag
         self.topics = topics
         """Role (joint_states, odom, robot_description) -> topic read for it."""
-        self.wrenches, self._missing_wrenches = _wrench_topics(options, config, bag.topics())
+        self.wrenches, self._missing_wrenches = wrench_topics(options, config, bag.topics())
         """Wrench topic -> its contact frame, under wrench detection."""
         self.paths = paths
         self.writer = bag_writer(paths.staging(), STORAGES[options.storage], options.jobs)
@@ -68,11 +64,11 @@ class BagRun:
                                         ThrottledLog(logging.getLogger('wbk_bag')), timed=False)
         self._next_tick: Optional[int] = None
         """Log time of the next publish_rate tick."""
-        self.record = (report.RunRecord(config.contact_frames, config.slip_threshold,
-                                        config.contact_model.rows, options.csv,
-                                        config.odom_timeout)
-                       if options.report or options.csv or options.tally else None)
-        self.events = RunEvents(self.record, config.contact_model.rows)
+        self.tally = (report.RunTally(config.contact_frames, config.slip_threshold,
+                                      config.contact_model.rows, options.csv,
+                                      config.odom_timeout)
+                      if options.report or options.csv or options.tally else None)
+        self.events = RunEvents(self.tally, config.contact_model.rows)
         self.processor.add_listener(self.events)
         self._send_diagnostics = self.sink.add(outputs.DIAGNOSTICS)
         self.description_xml = ''
@@ -80,38 +76,38 @@ class BagRun:
         self._description_copy = None
         """The connection the bag's own description is copied on (--tf, inputs not copied)."""
         self._pending_description: Optional[tuple] = None
-        """(connection, bytes) of the description to write at the first record's log time."""
+        """(connection, bytes) of the description to write at the first message's log time."""
         if options.tf > 0:
             self.processor.add_listener(self._transform_writer(options.tf))
         self._node_name = f'{options.namespace.rstrip("/")}/wbk'
         self._next_report: Optional[int] = None
         """Log time of the next /diagnostics report."""
         self.first_ns: Optional[int] = None
-        """Log time of the first record read."""
+        """Log time of the first message read."""
 
     @classmethod
-    def prepare(cls, options: argparse.Namespace) -> 'BagRun':
+    def prepare(cls, options: RunSettings) -> 'BagRun':
         """Check options, parameters, bag topics and model before anything is written."""
-        values, notes = _values(options)
-        config = _config_of(values)
+        values, notes = parameter_values(options)
+        config = config_of(values)
         try:
-            paths = OutputPaths(options.input, options.output, options.csv, options.report,
+            paths = OutputPaths(options.bag, options.output, options.csv, options.report,
                                 options.overwrite)
         except PathRefused as error:
             raise Refused(str(error)) from None
         try:
-            bag = open_bag(options.input)
+            bag = open_bag(options.bag)
         except BagError as error:
             raise Refused(str(error)) from None
         available = bag.topics()
         if ('contact_detection' not in values
-                and _all_wrenches_recorded(options, config, available)):
+                and all_wrenches_recorded(options, config, available)):
             values['contact_detection'] = 'wrench'
-            config = _config_of(values)
+            config = config_of(values)
             notes += ('contact_detection: wrench (every contact frame has a wrench topic in the '
                       'bag)',)
-        topics = _input_topics(options, config, available)
-        model = _model(config, topics, available)
+        topics = input_topics(options, config, available)
+        model = start_model(config, topics, available)
         run = cls(options, config, bag, topics, paths, notes)
         if model is not None:
             run.description_xml = config.robot_description or read_description_file(
@@ -119,13 +115,13 @@ class BagRun:
         if model is not None:
             try:
                 run.processor.use_model(model)
-            except DOES_NOT_FIT as error:
+            except DoesNotFit as error:
                 run.abandon()
                 raise Refused(str(error)) from None
         return run
 
     def process(self) -> Optional[BagDamage]:
-        """Feed every input record to the pipeline; the damage that stopped it, if any."""
+        """Feed every input message to the pipeline; the damage that stopped it, if any."""
         handlers = {self.topics['joint_states']: self._joint_state,
                     self.topics['odom']: self._odometry,
                     self.topics['robot_description']: self._description}
@@ -144,32 +140,32 @@ class BagRun:
         joint_topic = self.topics['joint_states']
 
         def ordered():
-            return in_stamp_order(self.bag.records(read), joint_topic)
+            return in_stamp_order(self.bag.messages(read), joint_topic)
         try:
-            for record in read_ahead(ordered) if self.options.jobs > 1 else ordered():
+            for message in read_ahead(ordered) if self.options.jobs > 1 else ordered():
                 if tick is not None:
-                    tick(record.log_ns)
-                if record.log_ns >= next_report:
-                    next_report = report_diagnostics(record.log_ns)
-                at(record.log_ns)
+                    tick(message.log_ns)
+                if message.log_ns >= next_report:
+                    next_report = report_diagnostics(message.log_ns)
+                at(message.log_ns)
                 if self._pending_description is not None:
-                    write(*self._pending_description[:1], record.log_ns,
+                    write(*self._pending_description[:1], message.log_ns,
                           self._pending_description[1])
                     self._pending_description = None
                 if copies is not None:
-                    connection = copies.get(record.topic)
+                    connection = copies.get(message.topic)
                     if connection is None:
-                        connection = copies[record.topic] = self.sink.connection(
-                            record.topic, record.msgtype, self.bag.definition(record.topic))
-                    write(connection, record.log_ns, record.data)
-                handler = handlers.get(record.topic)
+                        connection = copies[message.topic] = self.sink.connection(
+                            message.topic, message.msgtype, self.bag.definition(message.topic))
+                    write(connection, message.log_ns, message.data)
+                handler = handlers.get(message.topic)
                 if handler is not None:
-                    handler(record)
+                    handler(message)
                 if events.damaged:
-                    raise BagDamage(f'{record.topic} at log time {record.log_ns}',
+                    raise BagDamage(f'{message.topic} at log time {message.log_ns}',
                                     'a message that is not whole CDR of its type')
                 if progress is not None:
-                    progress.update(record)
+                    progress.update(message)
         except BagDamage as damage:
             return damage
         finally:
@@ -198,15 +194,15 @@ class BagRun:
                                lambda: self.processor.world_frame,
                                lambda: self.processor.state.base_frame)
 
-    def _joint_state(self, record: Record) -> None:
+    def _joint_state(self, message: BagMessage) -> None:
         self.events.joint_states += 1
-        self.processor.on_joint_state(record.data, record.log_ns)
+        self.processor.on_joint_state(message.data, message.log_ns)
 
     def _report_diagnostics(self, log_ns: int) -> int:
         """
         Write the node's /diagnostics reports due at `log_ns`; return when the next one is.
 
-        A report every second of log time from the first record.
+        A report every second of log time from the first message.
         """
         if self._next_report is None:
             self.first_ns = log_ns
@@ -221,31 +217,31 @@ class BagRun:
             self._next_report += DIAGNOSTICS_PERIOD_NS
         return self._next_report
 
-    def _odometry(self, record: Record) -> None:
-        self.processor.on_odometry(record.data, record.log_ns)
+    def _odometry(self, message: BagMessage) -> None:
+        self.processor.on_odometry(message.data, message.log_ns)
 
     def _wrench_handler(self, frame: str):
         on_wrench = self.processor.on_wrench
-        return lambda record: on_wrench(frame, record.data, record.log_ns)
+        return lambda message: on_wrench(frame, message.data, message.log_ns)
 
-    def _description(self, record: Record) -> None:
+    def _description(self, message: BagMessage) -> None:
         if self._description_copy is not None:
-            self.sink.write(self._description_copy, record.log_ns, record.data)
+            self.sink.write(self._description_copy, message.log_ns, message.data)
         if self.processor.config.robot_description or self.processor.config.urdf_path:
             return
         try:
-            xml = deserialize_message(record.data, String).data
+            xml = deserialize_message(message.data, String).data
         except Exception as error:  # noqa: B902 - rclpy raises several types for bad bytes
-            raise BagDamage(f'{record.topic} at log time {record.log_ns}', str(error)) from None
+            raise BagDamage(f'{message.topic} at log time {message.log_ns}', str(error)) from None
         try:
-            model = RobotModel.from_xml(xml, self.processor.config.floating_base)
+            model = description_model(xml, self.processor.config)
         except ModelError as error:
             self.processor.refuse_description(str(error))
             return
         try:
             check_fits(model, self.processor.config)
-        except DOES_NOT_FIT as error:
-            raise Refused(f'the robot_description at log time {record.log_ns} does not fit the '
+        except DoesNotFit as error:
+            raise Refused(f'the robot_description at log time {message.log_ns} does not fit the '
                           f'parameters: {error}') from None
         self.processor.use_model(model)
         self._say_missing_wrenches()
@@ -259,7 +255,7 @@ class BagRun:
             self._missing_wrenches = []
 
     def _tick_rate(self, log_ns: int) -> None:
-        """Rate gating in log time: every 1 / publish_rate s since the first record."""
+        """Rate gating in log time: every 1 / publish_rate s since the first message."""
         rate = self.processor.config.publish_rate
         if rate <= 0:
             return
@@ -280,8 +276,8 @@ class BagRun:
     def abandon(self) -> None:
         """Drop the staged output: the run ends without one."""
         self.writer.close()
-        if self.record is not None:
-            self.record.discard()
+        if self.tally is not None:
+            self.tally.discard()
         self.paths.abandon()
 
     def finish(self) -> Optional[str]:
@@ -293,12 +289,12 @@ class BagRun:
         self.sink.flush()
         self.writer.close()
         self.paths.commit()
-        if self.record is not None:
-            self.record.close()
+        if self.tally is not None:
+            self.tally.close()
             if self.options.report:
-                report.write_png(self.record, self.options.report)
+                report.write_png(self.tally, self.options.report)
             if not self.options.quiet:
-                for line in report.summary_lines(self.record):
+                for line in report.summary_lines(self.tally):
                     print(line)
         events = self.events
         if events.joint_states and not events.updates:
@@ -320,92 +316,7 @@ class BagRun:
                               'a joint state the model can use')
 
 
-def _values(options: argparse.Namespace) -> tuple:
-    """
-    Read the node's parameters from params files, then -p, then --urdf; and what was ignored.
-
-    rclpy's own parameters (`use_sim_time`, `qos_overrides.*`) are accepted and said once:
-    offline they mean nothing.
-    """
-    values = {}
-    try:
-        for path in options.params_file:
-            values.update(parameters.from_params_file(path, options.namespace))
-        values.update(parameters.from_assignments(options.assignments))
-    except ConfigError as error:
-        raise Refused(str(error)) from None
-    if options.urdf is not None:
-        values['urdf_path'] = str(options.urdf)
-    ignored = sorted(name for name in values if parameters.is_rclpy_parameter(name))
-    for name in ignored:
-        del values[name]
-    notes = ((f'{", ".join(ignored)}: no meaning offline, ignored',) if ignored else ())
-    return values, notes
-
-
-def _all_wrenches_recorded(options: argparse.Namespace, config: Config, available: dict) -> bool:
-    """Tell whether the bag has a WrenchStamped topic for every contact frame."""
-    return bool(config.contact_frames) and all(
-        available.get(resolve(wrench_topic(frame), options.namespace, 'wbk')) == WRENCH_TYPE
-        for frame in config.contact_frames)
-
-
-def _config_of(values: dict) -> Config:
-    try:
-        return config_from_values(values)
-    except ConfigError as error:
-        raise Refused(str(error)) from None
-
-
-def _input_topics(options: argparse.Namespace, config: Config, available: dict) -> dict:
-    """Return the topics read for each input, checked against what the bag has."""
-    topics = {'joint_states': options.joint_states or resolve('joint_states', options.namespace,
-                                                              'wbk'),
-              'odom': options.odom or resolve('odom', options.namespace, 'wbk'),
-              'robot_description': resolve('robot_description', options.namespace, 'wbk')}
-    listing = ', '.join(f'{topic} ({kind})' for topic, kind in sorted(available.items()))
-    needed = ['joint_states'] + (['odom'] if config.floating_base else [])
-    for role in needed:
-        if topics[role] not in available:
-            raise Refused(f'the bag has no {role} topic "{topics[role]}"; it has: '
-                          f'{listing or "no topics"}')
-    for role, topic in topics.items():
-        if topic in available and available[topic] != INPUT_TYPES[role]:
-            raise Refused(f'topic "{topic}" holds {available[topic]}, which wbk_bag cannot read '
-                          f'as {role} ({INPUT_TYPES[role]})')
-    return topics
-
-
-def _wrench_topics(options: argparse.Namespace, config: Config, available: dict) -> tuple:
-    """Return ({topic: contact frame} of the wrenches read, the wrench topics the bag lacks)."""
-    if config.contact_detection is not ContactDetection.WRENCH:
-        return {}, []
-    topics = {resolve(wrench_topic(frame), options.namespace, 'wbk'): frame
-              for frame in config.contact_frames}
-    for topic in topics:
-        if topic in available and available[topic] != WRENCH_TYPE:
-            raise Refused(f'topic "{topic}" holds {available[topic]}, which wbk_bag cannot read '
-                          f'as a contact wrench ({WRENCH_TYPE})')
-    missing = [topic for topic in topics if topic not in available]
-    return {topic: frame for topic, frame in topics.items() if topic in available}, missing
-
-
-def _model(config: Config, topics: dict, available: dict) -> Optional[RobotModel]:
-    """Build the model the parameters give; None when the bag's robot_description will."""
-    try:
-        if config.robot_description:
-            return RobotModel.from_xml(config.robot_description, config.floating_base)
-        if config.urdf_path:
-            return RobotModel.from_file(config.urdf_path, config.floating_base)
-    except ModelError as error:
-        raise Refused(str(error)) from None
-    if topics['robot_description'] not in available:
-        raise Refused(f'no URDF: give --urdf, -p urdf_path:=FILE or -p robot_description:=XML, '
-                      f'or record {topics["robot_description"]} in the bag')
-    return None
-
-
-def run_one(options: argparse.Namespace) -> tuple:
+def run_one(options: RunSettings) -> tuple:
     """Run one bag; return (exit code, the line that says why it is not 0, or '', the run)."""
     try:
         run = BagRun.prepare(options)

@@ -13,8 +13,8 @@ from wbk_ros.pipeline.ingest.events import ProcessorListener
 class RunEvents(ProcessorListener):
     """What a run learns from the processor's events: damage, updates, the report's rows."""
 
-    def __init__(self, record: Optional[report.RunRecord], rows: int):
-        self.record = record
+    def __init__(self, tally: Optional[report.RunTally], rows: int):
+        self.tally = tally
         self.rows = rows
         self.updates = 0
         self.joint_states = 0
@@ -28,10 +28,10 @@ class RunEvents(ProcessorListener):
         """Count the update; keep its numbers for the report when it had velocities."""
         self.updates += 1
         k = result.kinematics
-        if self.record is not None and k.has_velocity:
+        if self.tally is not None and k.has_velocity:
             com, com_velocity = k.com(), k.com_velocity()
-            self.record.add(result.received_ns, k.contact_residual().reshape(-1, self.rows),
-                            com, com_velocity, result.contact_states)
+            self.tally.add(result.received_ns, k.contact_residual().reshape(-1, self.rows),
+                           com, com_velocity, result.contact_states)
 
     def on_rejection(self, reason: str, text: str) -> None:
         """Count the refusal; a malformed message is damage."""

@@ -5,7 +5,7 @@
 import sys
 from typing import Optional
 
-from wbk_ros.bag.input.messages import Record
+from wbk_ros.bag.input.messages import BagMessage
 
 PROGRESS_MIN_SECONDS = 5.0
 """Bags shorter than this [s of log time] get no progress bar."""
@@ -19,7 +19,7 @@ class MessageProgress:
     def __init__(self, bar):
         self.bar = bar
 
-    def update(self, record: Record) -> None:
+    def update(self, message: BagMessage) -> None:
         """Count one message."""
         self.bar.update(1)
 
@@ -31,9 +31,9 @@ class MessageProgress:
 class ByteProgress(MessageProgress):
     """A progress bar counting the bytes of the messages handed over."""
 
-    def update(self, record: Record) -> None:
+    def update(self, message: BagMessage) -> None:
         """Count the message's bytes."""
-        self.bar.update(len(record.data))
+        self.bar.update(len(message.data))
 
     def close(self) -> None:
         """Fill the bar (the files' framing and skipped topics count too), then end it."""

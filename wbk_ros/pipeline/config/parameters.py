@@ -27,67 +27,114 @@ class Kind(enum.Enum):
     STRING_LIST = 'string list'
 
 
+class Rebuilds(enum.Flag):
+    """What a change of a parameter invalidates, so what applying it rebuilds."""
+
+    NOTHING = 0
+    MODEL = enum.auto()
+    """The model, and with it everything (robot_description)."""
+    BASE = enum.auto()
+    """The base the odometry sets (its frame)."""
+    OUTPUTS = enum.auto()
+    """Kinematics, stance, contacts and outputs; the held state stays."""
+    RATE_TIMER = enum.auto()
+    """The node's publish_rate timer."""
+    WRENCH_INPUTS = enum.auto()
+    """The node's wrench subscriptions."""
+
+
 @dataclass(frozen=True)
 class ParameterSpec:
-    """One parameter: its type, default and description."""
+    """One parameter: its type, default, description, and what a change of it touches."""
 
     name: str
     kind: Kind
     default: Any
     description: str
     read_only: bool = False
+    rebuilds: Rebuilds = Rebuilds.NOTHING
+    fits_model: bool = False
+    """Checked against the model: the frames it names, or the mass its thresholds need."""
+    non_negative: bool = False
 
 
 SPECS = (
     ParameterSpec('robot_description', Kind.STRING, '',
-                  'URDF XML; "" = urdf_path, else the robot_description topic'),
+                  'URDF XML; "" = urdf_path, else the robot_description topic',
+                  rebuilds=Rebuilds.MODEL, fits_model=True),
     ParameterSpec('urdf_path', Kind.STRING, '',
                   'URDF file read at start-up when robot_description is ""', read_only=True),
     ParameterSpec('floating_base', Kind.BOOL, True,
                   'free-flyer root fed by odom; false = fixed base', read_only=True),
     ParameterSpec('base_frame', Kind.STRING, '',
-                  'odometry child frame, fixed to the root; "" = URDF root'),
+                  'odometry child frame, fixed to the root; "" = URDF root',
+                  rebuilds=Rebuilds.BASE, fits_model=True),
     ParameterSpec('world_frame', Kind.STRING, '',
                   'frame of the outputs; "" = odom header.frame_id, else odom'),
-    ParameterSpec('links', Kind.STRING_LIST, (), 'links published; [] = all links'),
-    ParameterSpec('contact_frames', Kind.STRING_LIST, (), 'frames in rigid contact'),
+    ParameterSpec('links', Kind.STRING_LIST, (), 'links published; [] = all links',
+                  rebuilds=Rebuilds.OUTPUTS, fits_model=True),
+    ParameterSpec('contact_frames', Kind.STRING_LIST, (), 'frames in rigid contact',
+                  rebuilds=Rebuilds.OUTPUTS | Rebuilds.WRENCH_INPUTS, fits_model=True),
     ParameterSpec('contact_model', Kind.STRING, 'point',
-                  '"point" (3 rows per contact) or "surface" (6 rows)'),
+                  '"point" (3 rows per contact) or "surface" (6 rows)',
+                  rebuilds=Rebuilds.OUTPUTS),
     ParameterSpec('reference_frame', Kind.STRING, 'LOCAL_WORLD_ALIGNED',
-                  'residual and Jacobian frame: LOCAL_WORLD_ALIGNED, LOCAL or WORLD'),
-    ParameterSpec('publish_rate', Kind.DOUBLE, 0.0, 'output rate [Hz]; 0 = on each joint state'),
+                  'residual and Jacobian frame: LOCAL_WORLD_ALIGNED, LOCAL or WORLD',
+                  rebuilds=Rebuilds.OUTPUTS),
+    ParameterSpec('publish_rate', Kind.DOUBLE, 0.0, 'output rate [Hz]; 0 = on each joint state',
+                  rebuilds=Rebuilds.RATE_TIMER, non_negative=True),
     ParameterSpec('odom_timeout', Kind.DOUBLE, 0.1,
-                  '|odometry age| [s] vs the joint state above which inputs warn'),
+                  '|odometry age| [s] vs the joint state above which inputs warn',
+                  rebuilds=Rebuilds.OUTPUTS, non_negative=True),
     ParameterSpec('slip_threshold', Kind.DOUBLE, 0.05,
-                  'contact velocity norm [m/s] above which contacts warn'),
+                  'contact velocity norm [m/s] above which contacts warn',
+                  rebuilds=Rebuilds.OUTPUTS, non_negative=True),
     ParameterSpec('publish_jacobians', Kind.BOOL, False,
-                  'also publish the stacked contact Jacobian'),
+                  'also publish the stacked contact Jacobian',
+                  rebuilds=Rebuilds.OUTPUTS),
     ParameterSpec('require_all_joints', Kind.BOOL, True,
                   'publish only once every movable joint has arrived'),
     ParameterSpec('contact_detection', Kind.STRING, 'fixed',
-                  'stance of each contact: "fixed" (always), "wrench" or "effort"'),
+                  'stance of each contact: "fixed" (always), "wrench" or "effort"',
+                  rebuilds=Rebuilds.OUTPUTS | Rebuilds.WRENCH_INPUTS,
+                  fits_model=True),
     ParameterSpec('contact_force_on', Kind.DOUBLE, 0.0,
-                  'normal force [N] above which a contact is in contact; 0 = m g / (2 n)'),
+                  'normal force [N] above which a contact is in contact; 0 = m g / (2 n)',
+                  rebuilds=Rebuilds.OUTPUTS, fits_model=True,
+                  non_negative=True),
     ParameterSpec('contact_force_off', Kind.DOUBLE, 0.0,
-                  'normal force [N] below which a contact leaves contact; 0 = m g / (4 n)'),
+                  'normal force [N] below which a contact leaves contact; 0 = m g / (4 n)',
+                  rebuilds=Rebuilds.OUTPUTS, fits_model=True,
+                  non_negative=True),
     ParameterSpec('publish_leg_odometry', Kind.BOOL, False,
-                  'publish the base twist that brings the stance contacts to rest'),
+                  'publish the base twist that brings the stance contacts to rest',
+                  rebuilds=Rebuilds.OUTPUTS),
     ParameterSpec('task_frames', Kind.STRING_LIST, (),
-                  'frames whose pose, twist (and Jacobian) are published for controllers'),
+                  'frames whose pose, twist (and Jacobian) are published for controllers',
+                  rebuilds=Rebuilds.OUTPUTS, fits_model=True),
     ParameterSpec('publish_drift', Kind.BOOL, False,
-                  'also publish Jdot v of the contacts and task frames'),
+                  'also publish Jdot v of the contacts and task frames',
+                  rebuilds=Rebuilds.OUTPUTS),
     ParameterSpec('publish_momentum', Kind.BOOL, False,
-                  'also publish the centroidal angular momentum (and its matrix)'),
-    ParameterSpec('markers_rate', Kind.DOUBLE, 30.0, 'RViz markers rate [Hz]; 0 = off'),
+                  'also publish the centroidal angular momentum (and its matrix)',
+                  rebuilds=Rebuilds.OUTPUTS),
+    ParameterSpec('markers_rate', Kind.DOUBLE, 30.0, 'RViz markers rate [Hz]; 0 = off',
+                  rebuilds=Rebuilds.OUTPUTS, non_negative=True),
 )
 SPEC = {spec.name: spec for spec in SPECS}
-NON_NEGATIVE = ('publish_rate', 'odom_timeout', 'slip_threshold', 'contact_force_on',
-                'contact_force_off', 'markers_rate')
-FRAME_PARAMETERS = ('base_frame', 'links', 'contact_frames', 'task_frames')
-"""Parameters that name frames of the model, checked against it."""
-FIT_PARAMETERS = (*FRAME_PARAMETERS, 'contact_detection', 'contact_force_on',
-                  'contact_force_off')
-"""Parameters checked against the model: its frames, and its mass for derived thresholds."""
+
+
+def rebuilt_by(names) -> Rebuilds:
+    """Return what a change of the parameters `names` invalidates."""
+    rebuilds = Rebuilds.NOTHING
+    for name in names:
+        rebuilds |= SPEC[name].rebuilds
+    return rebuilds
+
+
+def fits_model(names) -> bool:
+    """Tell whether a change of `names` is to be checked against the model."""
+    return any(SPEC[name].fits_model for name in names)
 
 
 @dataclass(frozen=True)
@@ -147,7 +194,7 @@ def config_from_values(values: Mapping[str, Any]) -> Config:
     """Validate parameter values (defaults for those not given) into a Config."""
     merged = {spec.name: spec.default for spec in SPECS}
     merged.update({name: coerce(name, value) for name, value in values.items()})
-    for name in NON_NEGATIVE:
+    for name in (spec.name for spec in SPECS if spec.non_negative):
         if not merged[name] >= 0.0:
             raise ConfigError(f'parameter "{name}" must be >= 0, got {merged[name]}')
     for name, parse in (('contact_model', parse_contact_model),
@@ -183,13 +230,8 @@ def _check_unique(parameter: str, frames: tuple) -> None:
             raise ConfigError(f'parameter "{parameter}" names "{frame}" twice')
 
 
-def check_tokens(config: Config) -> None:
-    """Refuse two contact or task frames whose topic tokens collide: they would share a topic."""
-    _check_tokens('contact_frames', config.contact_frames)
-    _check_tokens('task_frames', config.task_frames)
-
-
-def _check_tokens(parameter: str, frames: tuple) -> None:
+def check_tokens(parameter: str, frames: tuple) -> None:
+    """Refuse two frames whose topic tokens collide: they would share a topic."""
     seen = {}
     for frame in frames:
         token = topic_token(frame)

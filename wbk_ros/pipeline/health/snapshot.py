@@ -5,9 +5,15 @@
 from dataclasses import dataclass
 from typing import Optional
 
-from wbk_ros.core import RobotModel
+import numpy as np
+
+from wbk_ros.core import RobotModel, StaleKinematicsError
+from wbk_ros.core.contacts import UNKNOWN
 from wbk_ros.pipeline.config.parameters import Config
+from wbk_ros.pipeline.encode.markers import support_of
 from wbk_ros.pipeline.health.counters import DurationStats, InputHealth
+
+NO_MASS = 'no CoM: the model has no mass'
 
 
 @dataclass(frozen=True)
@@ -58,3 +64,66 @@ class ProcessorSnapshot:
     """Receipt time of the last update's joint state (steady clock; log time in wbk_bag)."""
     contacts: Optional[ContactsSnapshot]
     """None without a configured model or without contact frames."""
+
+
+def snapshot_of(processor) -> ProcessorSnapshot:
+    """Take an InputProcessor's snapshot now."""
+    state, estimator = processor.state, processor.estimator
+    return ProcessorSnapshot(
+        processor.model, processor.model_problem, processor.config, processor.health,
+        processor.compute, len(estimator.kinematics.link_names) if estimator else 0,
+        _awaiting(processor), state.joints_without_velocity if state is not None else (),
+        processor.odometry_age_s(), _refusing(processor), processor.last_update_ns,
+        _contacts_snapshot(processor))
+
+
+def _refusing(processor) -> Optional[str]:
+    """Return why joint states are refused, where the last one was and no update came since."""
+    refusal, last_update_ns = processor.last_joint_refusal, processor.last_update_ns
+    if refusal is None or (last_update_ns is not None and refusal[1] < last_update_ns):
+        return None
+    return refusal[0]
+
+
+def _awaiting(processor) -> tuple:
+    state = processor.state
+    if state is None:
+        return ('robot_description' if processor.model is None
+                else 'parameters that fit the model',)
+    awaited = []
+    missing = state.missing_joints
+    if missing and processor.config.require_all_joints:
+        awaited.append(f'joint_states for {len(missing)} joints: {" ".join(missing)}')
+    if not state.base_known:
+        awaited.append('odom')
+    return tuple(awaited)
+
+
+def _contacts_snapshot(processor) -> Optional[ContactsSnapshot]:
+    estimator, config = processor.estimator, processor.config
+    if estimator is None or not config.contact_frames:
+        return None
+    stance, states = estimator.stance, tuple(estimator.stance.states.tolist())
+    norms = margin = None
+    result = processor.last_result
+    try:
+        if result is not None:
+            k = result.kinematics
+            if k.has_velocity:
+                norms = tuple(np.linalg.norm(
+                    k.contact_residual().reshape(len(states), -1), axis=1).tolist())
+            margin = (support_of(k.contact_positions(), states).margin(k.com()[:2])
+                      if processor.model.mass > 0 else NO_MASS)
+            if margin is None:
+                margin = 'no contact in contact'
+    except StaleKinematicsError:
+        pass
+    forces = stance.normal_forces
+    unknown = tuple(
+        (frame, stance.unknown_reason(i, processor.state, processor.last_joint_stamp_ns))
+        for i, (frame, contact) in enumerate(zip(config.contact_frames, states))
+        if contact == UNKNOWN)
+    return ContactsSnapshot(
+        config.contact_frames, config.contact_detection.value, stance.measures_forces,
+        stance.force_on, stance.force_off, stance.stale_count, estimator.contacts.slips,
+        states, None if forces is None else tuple(forces.tolist()), unknown, norms, margin)

@@ -1,9 +1,39 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The processor's log outside a node: Python logging, throttled the way rclpy throttles."""
+"""
+What the processor logs to, and how an input's unexpected error is logged instead of raised.
 
+Live the log is an rclpy logger; offline it is Python logging, throttled the way rclpy throttles.
+"""
+
+import functools
 import logging
 import time
+from typing import Callable, Protocol
+
+LOG_THROTTLE = 1.0
+"""Seconds between two logs of the same input problem."""
+
+
+class Log(Protocol):
+    """What the processor logs to: an rclpy logger, or the bag tool's."""
+
+    def info(self, message: str, **kwargs) -> None: ...
+    def warning(self, message: str, **kwargs) -> None: ...
+    def error(self, message: str, **kwargs) -> None: ...
+
+
+def guarded(method: Callable) -> Callable:
+    """Count (`internal_error`) and log an input's unexpected error instead of raising it."""
+    @functools.wraps(method)
+    def run(self, *args):
+        try:
+            return method(self, *args)
+        except Exception as error:  # noqa: B902 - an input must never stop the node
+            self.health.events['internal_error'] += 1
+            self.log.error(f'{method.__name__} failed: {error!r}',
+                           throttle_duration_sec=LOG_THROTTLE)
+    return run
 
 
 class ThrottledLog:

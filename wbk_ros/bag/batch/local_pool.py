@@ -1,0 +1,28 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""A batch on this machine: one process per bag, `--jobs` at once."""
+
+from concurrent.futures import as_completed, ProcessPoolExecutor
+import multiprocessing
+from typing import Iterator
+
+from wbk_ros.bag.batch.tasks import run_bag
+from wbk_ros.bag.report import fleet
+
+
+def run_local(tasks: list, jobs: int) -> Iterator[tuple]:
+    """Yield (task, row) as each bag finishes, `jobs` bags at once in processes of their own."""
+    if jobs == 1 or len(tasks) == 1:
+        for task in tasks:
+            yield task, run_bag(task)
+        return
+    context = multiprocessing.get_context('fork')
+    with ProcessPoolExecutor(max_workers=min(jobs, len(tasks)), mp_context=context) as pool:
+        futures = {pool.submit(run_bag, task): task for task in tasks}
+        for future in as_completed(futures):
+            task = futures[future]
+            try:
+                yield task, future.result()
+            except Exception as error:  # noqa: B902 - a worker that died is its bag's row
+                yield task, fleet.failed_row(task.name, task.source, f'{type(error).__name__}: '
+                                             f'{error}')
