@@ -63,13 +63,9 @@ def test_the_writer_process_writes_every_message_in_order_through_small_slabs(
         connection = writer.add_connection('/blob', 'std_msgs/msg/String')
         for start in range(0, len(held), 70):
             for log_ns, data in held[start:start + 70]:
-                if log_ns % 2:
-                    writer.put_at(connection, log_ns, data)
-                else:
-                    writer.log_ns = log_ns
-                    writer.put(connection, data)
+                writer.put(connection, log_ns, data)
             writer.flush()
-        writer.put_at(connection, 2000, b'the last, held at close')
+        writer.put(connection, 2000, b'the last, held at close')
         writer.close()
         with open(next(out.glob('*.mcap')), 'rb') as stream:
             written[kind] = [(m.log_time, m.data) for _, _, m in

@@ -10,7 +10,6 @@ BagDamage saying where, after every message before it.
 """
 
 import heapq
-import logging
 from pathlib import Path
 import re
 import struct
@@ -21,11 +20,9 @@ from mcap.reader import make_reader
 from mcap.records import Channel, Chunk, Message, Schema
 from mcap.stream_reader import breakup_chunk, StreamReader
 from wbk_ros.bag.input.messages import BagDamage, BagError, BagMessage, raise_missing
+from wbk_ros.bag.input.order import in_log_order
 from wbk_ros.bag.input.sqlite_bag import SqliteBag
 import yaml
-
-REORDER_WINDOW = 256
-"""Messages held to put a file's slightly out-of-order log times in order."""
 
 
 def open_bag(path: Path) -> 'McapBag | SqliteBag':
@@ -60,7 +57,7 @@ class McapBag:
 
     A file with its summary is read through its chunk indexes, chunk by chunk as log time
     reaches them (converters store topic after topic); a file without one (cut short) is
-    streamed record by record, put in order within a window of REORDER_WINDOW messages.
+    streamed record by record, put in order within a window of LOG_ORDER_WINDOW messages.
     """
 
     storage = 'mcap'
@@ -69,12 +66,14 @@ class McapBag:
         self.files = files
         self.missing = missing
         """Files metadata.yaml lists that are not there: (name, first and last log time)."""
+        self._summaries = {file: _summary(file) for file in files}
+        """Each file's MCAP summary, parsed once; None where unusable (a file cut short)."""
 
     def topics(self) -> dict:
         """Topic -> message type of every channel; BagDamage where nothing can be read."""
         topics, schemas, failure = {}, {}, None
         for file in self.files:
-            summary = _summary(file)
+            summary = self._summaries[file]
             if summary is not None:
                 topics.update({channel.topic: summary.schemas[channel.schema_id].name
                                if channel.schema_id in summary.schemas else ''
@@ -96,7 +95,7 @@ class McapBag:
     def definition(self, topic: str) -> str:
         """Return the message definition the files' schema gives a topic ('' where none)."""
         for file in self.files:
-            summary = _summary(file)
+            summary = self._summaries[file]
             if summary is None:
                 continue
             for channel in summary.channels.values():
@@ -109,7 +108,7 @@ class McapBag:
         """(messages of `topics`, seconds of log time) from the summaries; (None, 0) if cut."""
         count, start, end = 0, None, None
         for file in self.files:
-            summary = _summary(file)
+            summary = self._summaries[file]
             if summary is None or summary.statistics is None:
                 return None, 0.0
             statistics = summary.statistics
@@ -122,11 +121,11 @@ class McapBag:
     def messages(self, topics: set) -> Iterator[BagMessage]:
         """Messages of `topics` in log-time order; BagDamage where a file cannot be read on."""
         for file in self.files:
-            summary = _summary(file)
+            summary = self._summaries[file]
             if summary is not None and summary.chunk_indexes:
                 yield from _indexed_records(file, summary, topics)
             else:
-                yield from _in_order(_streamed_records(file, topics), file)
+                yield from in_log_order(_streamed_records(file, topics), file.name)
         raise_missing(self.missing)
 
 
@@ -237,33 +236,6 @@ def _mcap_reason(error: Exception) -> str:
     if isinstance(error, (EOFError, struct.error)) or 'EndOfFile' in type(error).__name__:
         return 'the file ends inside a record (a recording cut short)'
     return f'{type(error).__name__}: {text}'
-
-
-def _in_order(records: Iterator[BagMessage], file: Path) -> Iterator[BagMessage]:
-    """
-    Yield records in log-time order within a window of REORDER_WINDOW (file order on ties).
-
-    Records further out of order are taken as they come, counted, and said once.
-    """
-    heap: list = []
-    last, late = None, 0
-    try:
-        for sequence, record in enumerate(records):
-            heapq.heappush(heap, (record.log_ns, sequence, record))
-            if len(heap) > REORDER_WINDOW:
-                record = heapq.heappop(heap)[2]
-                if last is not None and record.log_ns < last:
-                    late += 1
-                last = record.log_ns if last is None else max(last, record.log_ns)
-                yield record
-    finally:
-        if late:
-            logging.getLogger('wbk_bag').warning(
-                '%s has no usable summary and %d messages came out of log-time order beyond '
-                'the reorder window of %d: they were taken as they came', file.name, late,
-                REORDER_WINDOW)
-    while heap:
-        yield heapq.heappop(heap)[2]
 
 
 def listed_files(path: Path) -> list:

@@ -2,7 +2,6 @@
 # SPDX-License-Identifier: Apache-2.0
 """The bag tool's Sink: each output a connection of a rosbags writer, written at log time."""
 
-import functools
 
 from rosbags.typesys import get_typestore, Stores
 
@@ -38,7 +37,7 @@ class BagSink:
     Messages are held and written about BATCH at a time, in the order they were sent: the pipeline
     and the writer then each run on warm caches instead of evicting each other's on every
     message (measured: 2.0x the copy floor's time written one by one, see the README). Each
-    output's sender is the writer's own `put`, bound to its connection: one call per message.
+    output's sender is the writer's `put`, given its connection and the current log time.
     """
 
     def __init__(self, writer, namespace: str = '', node_name: str = 'wbk'):
@@ -46,7 +45,7 @@ class BagSink:
         self._writer = writer
         self._namespace, self._node_name = namespace, node_name
         self._connections: dict = {}
-        self.write = writer.put_at
+        self.write = writer.put
         """write(connection, log time, data): write a copy of `data` after what was sent before."""
 
     @property
@@ -75,7 +74,9 @@ class BagSink:
         """Return the sender writing `output` at the current log time."""
         connection = self.connection(resolve(output.topic, self._namespace, self._node_name),
                                      type_name(output.msg_type))
-        return functools.partial(self._writer.put, connection)
+        writer = self._writer
+        put = writer.put
+        return lambda data: put(connection, writer.log_ns, data)
 
     def retire(self, output: Output) -> None:
         """Keep the connection: a bag's topics stay listed once written."""

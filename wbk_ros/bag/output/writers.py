@@ -38,9 +38,9 @@ class LocalWriter:
     """
     A rosbags Writer in this process, given messages held in batches.
 
-    Writers take `put(connection, bytes)` at the current `log_ns` (or `put_at` another), copy
-    the bytes at once (a message buffer is written again by the next update), and write what
-    they hold on `flush()`, in the order it was put; `held` counts what they hold.
+    Writers take `put(connection, log time, bytes)`, copy the bytes at once (a message buffer
+    is written again by the next update), and write what they hold on `flush()`, in the order
+    it was put; `held` counts what they hold.
     """
 
     def __init__(self, path: Path, storage_plugin):
@@ -48,7 +48,7 @@ class LocalWriter:
                                  storage_plugin=storage_plugin)
         self._writer.open()
         self.log_ns = 0
-        """The log time `put` writes at."""
+        """The log time of the message being processed (the sink's senders write at it)."""
         self._held: list = []
         """(connection, log time, bytes) not yet written."""
 
@@ -61,11 +61,7 @@ class LocalWriter:
         """Add a topic; return the handle its messages are written with."""
         return add_connection(self._writer, topic, msgtype, definition, qos)
 
-    def put(self, connection, data) -> None:
-        """Hold a copy of `data` to write on `connection` at `log_ns`."""
-        self._held.append((connection, self.log_ns, bytes(data)))
-
-    def put_at(self, connection, log_ns: int, data) -> None:
+    def put(self, connection, log_ns: int, data) -> None:
         """Hold a copy of `data` to write on `connection` at `log_ns`."""
         self._held.append((connection, log_ns, bytes(data)))
 
@@ -135,18 +131,7 @@ class ProcessWriter:
         self._count += 1
         return self._count - 1
 
-    def put(self, connection: int, data) -> None:
-        """Copy `data` into the slab, to write on `connection` at `log_ns`."""
-        at = self._at
-        end = at + len(data)
-        if end > SLAB_BYTES:
-            self.put_at(connection, self.log_ns, data)
-            return
-        self._view[at:end] = data
-        self._entries += ENTRY.pack(connection, self.log_ns, at, end - at)
-        self._at = end
-
-    def put_at(self, connection: int, log_ns: int, data) -> None:
+    def put(self, connection: int, log_ns: int, data) -> None:
         """Copy `data` into the slab (the next one if it is full), to write at `log_ns`."""
         size = len(data)
         if size > SLAB_BYTES:

@@ -12,9 +12,9 @@ from rosbags.rosbag2 import StoragePlugin
 from std_msgs.msg import String
 
 from wbk_ros.bag.input.messages import BagDamage, BagError, BagMessage
+from wbk_ros.bag.input.order import in_stamp_order
 from wbk_ros.bag.input.read_ahead import read_ahead
 from wbk_ros.bag.input.reader import open_bag
-from wbk_ros.bag.input.stamp_order import in_stamp_order
 from wbk_ros.bag.output.paths import OutputPaths, PathRefused
 from wbk_ros.bag.output.sink import BagSink
 from wbk_ros.bag.output.tf import LATCHED, TF_TYPE, TransformWriter
@@ -112,7 +112,6 @@ class BagRun:
         if model is not None:
             run.description_xml = config.robot_description or read_description_file(
                 config.urdf_path)
-        if model is not None:
             try:
                 run.processor.use_model(model)
             except DoesNotFit as error:

@@ -1,14 +1,17 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Recorded messages put in their stamps' order, where recorders logged them a little off."""
+"""Message order: log-time order of a file without summary, and stamp order per stream."""
 
 from collections import deque
 import heapq
+import logging
 from typing import Iterator
 
 from wbk_ros.bag.input.messages import BagDamage, BagMessage
 from wbk_ros.wire.cdr import read_stamp, STAMP_END
 
+LOG_ORDER_WINDOW = 256
+"""Messages held to put a file's slightly out-of-order log times in order."""
 STAMP_WINDOW_NS = 50_000_000
 """Log time over which one topic's messages are put in stamp order: recorders jitter by ms."""
 
@@ -51,3 +54,31 @@ def _release(held: deque, stamped: list) -> Iterator[BagMessage]:
     while held:
         _, kept = held.popleft()
         yield kept if kept is not None else heapq.heappop(stamped)[2]
+
+
+def in_log_order(messages: Iterator[BagMessage], file_name: str) -> Iterator[BagMessage]:
+    """
+    Yield a file's messages (one without summary) in log-time order within LOG_ORDER_WINDOW.
+
+    File order on ties. Messages further out of order are taken as they come, counted, and said
+    once.
+    """
+    heap: list = []
+    last, late = None, 0
+    try:
+        for sequence, message in enumerate(messages):
+            heapq.heappush(heap, (message.log_ns, sequence, message))
+            if len(heap) > LOG_ORDER_WINDOW:
+                message = heapq.heappop(heap)[2]
+                if last is not None and message.log_ns < last:
+                    late += 1
+                last = message.log_ns if last is None else max(last, message.log_ns)
+                yield message
+    finally:
+        if late:
+            logging.getLogger('wbk_bag').warning(
+                '%s has no usable summary and %d messages came out of log-time order beyond '
+                'the reorder window of %d: they were taken as they came', file_name, late,
+                LOG_ORDER_WINDOW)
+    while heap:
+        yield heapq.heappop(heap)[2]
