@@ -100,6 +100,26 @@ def test_a_params_file_of_a_robot_stack_is_taken(tmp_path, capsys):
     assert '/wbk/contacts/left_sole_link/twist' in topics
 
 
+def test_a_params_file_as_ros2_param_dump_writes_it_is_read_as_rclpy_reads_it(tmp_path, capsys):
+    bag = talos_bag(tmp_path, count=20)
+    params = tmp_path / 'dump.yaml'
+    params.write_text('/**:\n  ros__parameters:\n    qos_overrides:\n      /joint_states:\n'
+                      '        subscription:\n          reliability: best_effort\n'
+                      '    slip_threshold: 0.5\n'
+                      '/other_node:\n  ros__parameters:\n    contact_frames: [nope]\n'
+                      'wbk:\n  ros__parameters:\n    contact_frames: [left_sole_link]\n'
+                      '    slip_threshold: 0.2\n')
+    assert wbk(bag, '-o', tmp_path / 'out', '--params-file', params) == 0
+    err = capsys.readouterr().err
+    assert 'qos_overrides./joint_states.subscription.reliability: no meaning offline' in err, err
+    assert '/wbk/contacts/left_sole_link/twist' in read_bag(tmp_path / 'out')
+    broken = tmp_path / 'broken.yaml'
+    broken.write_text('wbk:\n  parameters:\n    contact_frames: [left_sole_link]\n')
+    assert wbk(bag, '-o', tmp_path / 'out2', '--params-file', broken) == 1
+    assert lines(capsys) == [f'wbk_bag: params file {broken}: YAML file is not a valid ROS '
+                             'parameter file for node wbk']
+
+
 def test_a_namespace_without_its_slash_is_absolute(tmp_path):
     messages = [(log_ns, '/robot1' + topic, data) for log_ns, topic, data in
                 motion(TALOS_MODEL, 10)]

@@ -1,9 +1,15 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The node's parameters for wbk_bag: a ROS params file and `-p NAME:=VALUE`, as in ros2."""
+"""
+The node's parameters for wbk_bag: a ROS params file and `-p NAME:=VALUE`, as in ros2.
+
+A params file is read by rclpy's own reader (nested names flattened, `ros__parameters`
+required), from the entries that name this node.
+"""
 
 from pathlib import Path
 
+from rclpy.parameter import parameter_dict_from_yaml_file, parameter_value_to_python
 from wbk_ros.core import ConfigError
 import yaml
 
@@ -19,17 +25,21 @@ def is_rclpy_parameter(name: str) -> bool:
 
 
 def from_params_file(path: Path, namespace: str = '') -> dict:
-    """Read the `ros__parameters` of every entry that names this node, in file order."""
+    """Read the parameters of every entry that names this node, the wildcard `/**` first."""
     try:
         document = yaml.safe_load(path.read_text()) or {}
     except (OSError, yaml.YAMLError) as error:
         raise ConfigError(f'params file {path}: {error}') from None
     keys = NODE_KEYS + (f'{namespace.rstrip("/")}/wbk',) if namespace else NODE_KEYS
-    values = {}
-    for key, entry in document.items() if isinstance(document, dict) else ():
-        if key in keys and isinstance(entry, dict):
-            values.update(entry.get('ros__parameters') or {})
-    return values
+    entries = [key for key in keys if isinstance(document, dict) and key in document]
+    if not entries:
+        return {}
+    try:
+        parameters = parameter_dict_from_yaml_file(str(path), target_nodes=entries)
+    except (RuntimeError, OSError, yaml.YAMLError) as error:
+        raise ConfigError(f'params file {path}: {str(error).strip()}') from None
+    return {name: parameter_value_to_python(message.value)
+            for name, message in parameters.items()}
 
 
 def from_assignments(assignments: list) -> dict:
