@@ -26,6 +26,7 @@ os.environ.setdefault('ROS_DOMAIN_ID', str(os.getpid() % 90 + 5))
 
 import end_to_end  # noqa: E402, I100 (after the sys.path set-up)
 import fleet_batch  # noqa: E402
+import libraries  # noqa: E402
 import offline  # noqa: E402
 from support.kinematics_reference import random_state  # noqa: E402
 from support.lesson_recursion import Tree  # noqa: E402
@@ -488,6 +489,7 @@ def main() -> int:
     report['end_to_end'] = {**end_to_end_stage(), **transport_stage('solo12')}
     report['offline'] = offline.run(OFFLINE_SECONDS)
     report['fleet'] = fleet_batch.run()
+    report['libraries'] = libraries.run()
     report['scaling_us_per_link'] = scaling(rng)
     report['scaling_peak_rss_gb'] = peak_rss_gb()
     print(f'{"case":<12}{"floor us":>10}{"core us":>10}{"core/fl":>9}{"node us":>10}'
@@ -514,6 +516,7 @@ def main() -> int:
     print_end_to_end(report['end_to_end'])
     offline.print_result(report['offline'])
     fleet_batch.print_result(report['fleet'])
+    libraries.print_result(report['libraries'])
     print(f'node RSS growth over 100k updates (talos, 2 contacts): '
           f'{report["talos 2 contacts"]["rss_growth_mb_100k"]:.2f} MB')
     out = HERE / 'results' / 'bench.json'

@@ -11,7 +11,8 @@ from rosbags.rosbag2 import (
     WriterError,
 )
 from support.mcap_files import CHUNK, records
-from wbk_ros.bag.output.mcap_storage import BagWriter
+from wbk_ros.bag.output import mcap_storage
+from wbk_ros.bag.output.mcap_storage import BagWriter, rosbags_version, TESTED_ROSBAGS
 from wbk_ros.bag.output.sink import TYPESTORE
 
 
@@ -64,3 +65,34 @@ def test_a_connection_of_another_bag_is_refused(tmp_path):
         one.write(mine, 1, b'\x00\x01\x00\x00\x01\x00\x00\x00\x00')
         with pytest.raises(WriterError, match='unknown connection'):
             one.write(theirs, 2, b'')
+
+
+def storage_of(path) -> type:
+    """Return the storage class a BagWriter writes an MCAP bag at `path` with."""
+    path.parent.mkdir()
+    with BagWriter(path, version=BagWriter.VERSION_LATEST,
+                   storage_plugin=StoragePlugin.MCAP) as writer:
+        return type(writer.storage)
+
+
+def test_the_installed_rosbags_is_one_the_storage_was_checked_against(tmp_path):
+    assert rosbags_version() in TESTED_ROSBAGS, (
+        f'rosbags {rosbags_version()} is installed: run the byte-for-byte test above against it '
+        'and add it to TESTED_ROSBAGS, or fix McapStorage for its McapWriter')
+    assert storage_of(tmp_path / 'a' / 'bag') is mcap_storage.McapStorage
+
+
+def test_another_rosbags_writes_through_rosbags_own_storage_and_says_so(
+        tmp_path, monkeypatch, caplog):
+    monkeypatch.setattr(mcap_storage, 'rosbags_version', lambda: '99.0')
+    monkeypatch.setattr(BagWriter, '_said', False)
+    messages = [('/a', 10**9 + i, bytes([i]) * 40) for i in range(50)]
+    (tmp_path / 'ours').mkdir()
+    (tmp_path / 'theirs').mkdir()
+    with caplog.at_level('WARNING', logger='wbk_bag'):
+        ours = write(BagWriter, tmp_path / 'ours' / 'bag', messages, False)
+        write(BagWriter, tmp_path / 'ours' / 'again', messages, False)
+    assert ours == write(Writer, tmp_path / 'theirs' / 'bag', messages, False)
+    assert not issubclass(storage_of(tmp_path / 'b' / 'bag'), mcap_storage.McapStorage)
+    said = [r.getMessage() for r in caplog.records if 'rosbags 99.0' in r.getMessage()]
+    assert len(said) == 1 and "rosbags' own storage" in said[0]

@@ -3,8 +3,8 @@
 """
 JointState, Odometry and WrenchStamped read from their CDR bytes (raw=True subscriptions).
 
-Turning each message into Python objects costs rclpy more than the kinematics: a Talos
-JointState at 1 kHz and Odometry at 500 Hz took 12 % of a core before any callback ran. Only
+Turning each message into Python objects costs rclpy more than the kinematics (a Talos
+JointState: `python bench/libraries.py` times rclpy's and rosbags' reading against this). Only
 the fields the node uses are read. A joint message's name list is the same message after
 message, so its bytes are compared with the last list's and parsed only when they differ; a
 message of the same shape as the last one is read at the offsets found then. An Odometry naming

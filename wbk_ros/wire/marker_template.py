@@ -3,11 +3,11 @@
 """
 A visualization_msgs/MarkerArray laid out as CDR once, its numbers patched in place per send.
 
-Building a dozen Marker objects and serializing them with rclpy took 1.7 ms here, 5 % of a core
-at 30 Hz. The array's shape is fixed for a set of contacts and task frames (a line strip keeps
-room for every contact, its unused points repeating the last), so stamps, actions, positions,
-points and colours sit at fixed offsets, found while the bytes are written and checked once
-against rclpy's own reading of them.
+Building a dozen Marker objects and serializing them with rclpy costs more than an update of
+the kinematics, on every send. The array's shape is fixed for a set of contacts and task frames
+(a line strip keeps room for every contact, its unused points repeating the last), so stamps,
+actions, positions, points and colours sit at fixed offsets, found while the bytes are written
+and checked once against rclpy's own reading of them.
 """
 
 from dataclasses import dataclass

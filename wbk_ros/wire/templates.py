@@ -3,7 +3,8 @@
 """
 Output messages kept serialized: written once as CDR, then only their numbers are patched.
 
-rclpy spends ~100 us turning a 60-pose PoseArray into CDR on every publish; the bytes of every
+rclpy's serialization of a 60-pose PoseArray costs hundreds of times a patch of its numbers
+(`python bench/libraries.py` times rclpy, rosbags and this side by side); the bytes of every
 output of the node differ between updates only in the header stamp and in one trailing block of
 float64 values (poses, point, vector, twist, array data). `SerializedMessage` lays the bytes out
 once, checks them by deserializing with rclpy, and then writes new values straight into them, so

@@ -9,16 +9,25 @@ and writes a chunk's message index two numbers per call; a bag of a humanoid's o
 ten messages per joint state, and those writes were most of the writer's time. `BagWriter` is
 rosbags' `Writer` with the storage below for MCAP: the record's header packed by one struct,
 the message appended after it into one chunk buffer sized once, each index packed by one call.
-The files are byte for byte rosbags' own (tested against it, compressed and not).
+The files are byte for byte rosbags' own (tested against it, compressed and not); bench stage
+`python bench/libraries.py` times it against rosbags' plain Writer.
+
+It subclasses rosbags' private McapWriter and PendingChunk, so it is used only with the rosbags
+versions it was checked against (TESTED_ROSBAGS); with any other the writer says so once and
+writes through rosbags' own MCAP storage.
 """
 
 from collections import defaultdict
+from importlib.metadata import version
 from io import BytesIO
+import logging
 import struct
 
 from rosbags.rosbag2 import CompressionMode, StoragePlugin, Writer
 from rosbags.rosbag2.storage_mcap import McapWriter, PendingChunk
 
+TESTED_ROSBAGS = ('0.11.9',)
+"""rosbags versions this storage was checked against, byte for byte (test_bag_mcap_storage)."""
 MESSAGE = struct.Struct('<BQHIQQ')
 """An MCAP Message record: opcode, record length, then channel id, sequence, log, publish time."""
 MESSAGE_OPCODE = 0x05
@@ -124,9 +133,18 @@ class BagWriter(Writer):
     """rosbags' Writer, its MCAP files written by McapStorage, its connections known by id."""
 
     STORAGE_PLUGINS = {**Writer.STORAGE_PLUGINS, StoragePlugin.MCAP: McapStorage}
+    _said = False
 
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
+        installed = rosbags_version()
+        if installed not in TESTED_ROSBAGS:
+            self.STORAGE_PLUGINS = Writer.STORAGE_PLUGINS
+            if not BagWriter._said:
+                BagWriter._said = True
+                logging.getLogger('wbk_bag').warning(
+                    'rosbags %s is not a version the fast MCAP writer was checked with (%s): '
+                    "writing through rosbags' own storage", installed, ', '.join(TESTED_ROSBAGS))
         self._by_id: dict = {}
         """Each connection added, by id: rosbags looks every message's up in a list, by value."""
 
@@ -148,3 +166,8 @@ class BagWriter(Writer):
             self.min_timestamp = timestamp
         if timestamp > self.max_timestamp:
             self.max_timestamp = timestamp
+
+
+def rosbags_version() -> str:
+    """Return the installed rosbags version."""
+    return version('rosbags')

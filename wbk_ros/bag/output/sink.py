@@ -36,7 +36,7 @@ class BagSink:
 
     Messages are held and written about BATCH at a time, in the order they were sent: the pipeline
     and the writer then each run on warm caches instead of evicting each other's on every
-    message (measured: 2.0x the copy floor's time written one by one, see the README). Each
+    message. Each
     output's sender is the writer's `put`, given its connection and the current log time.
     """
 
