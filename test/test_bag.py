@@ -18,7 +18,6 @@ from support.bag_files import motion, read_bag, write_bag
 from support.harness import Harness, LATCHED
 from support.robots import robot_urdf, SOLO12, TALOS
 from wbk_ros.bag.cli import main as wbk_bag
-from wbk_ros.bag.report.run_report import DPI, PANEL_INCHES
 from wbk_ros.core import RobotModel
 from wbk_ros.demo.gait import STEP_PERIOD
 from wbk_ros.demo.record import record
@@ -199,8 +198,12 @@ def test_report_png_has_a_panel_per_contact_and_csv_holds_the_bag_numbers(tmp_pa
                     'slip_threshold:=0.2', '--report', str(tmp_path / 'r.png'),
                     '--csv', str(tmp_path / 'r.csv')]) == 0
     width, height = png_size(tmp_path / 'r.png')
-    panels = len(contacts) + 2
-    assert (width, height) == (PANEL_INCHES[0] * DPI, round(PANEL_INCHES[1] * panels * DPI))
+    assert wbk_bag([str(bag), '-o', str(tmp_path / 'one'), '-p', 'contact_frames:=[left_sole_link]',
+                    '--report', str(tmp_path / 'one.png'), '--quiet']) == 0
+    one_width, one_height = png_size(tmp_path / 'one.png')
+    panel = height - one_height
+    assert width == one_width and panel > 0, 'a contact more is a panel more, as wide'
+    assert height == (len(contacts) + 2) * panel, 'a panel per contact, CoM height and velocity'
     summary = capsys.readouterr().out.splitlines()
     assert [line.split(':')[0] for line in summary] == contacts
     out = read_bag(tmp_path / 'out')

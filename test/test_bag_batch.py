@@ -8,6 +8,8 @@ from pathlib import Path
 import shutil
 import sqlite3
 
+import matplotlib.image
+import numpy as np
 import pytest
 from support.bag_files import motion, write_bag
 from support.robots import robot_urdf, TALOS
@@ -84,8 +86,22 @@ def check_batch(root: Path, out: Path, codes: dict) -> list:
             speeds = [sum(float(u[f'{frame}.{axis}']) ** 2 for axis in ('vx', 'vy', 'vz')) ** 0.5
                       for u in updates if int(u[f'{frame}.state'])]
             assert float(row[f'{frame}.worst_slip_mps']) == pytest.approx(max(speeds))
-    assert (out / 'summary.png').stat().st_size > 10_000
+    failed = [row for row in rows if int(row['exit'])]
+    slipping = [row for row in failed if float(row['left_sole_link.worst_slip_mps'] or 0)
+                or float(row['right_sole_link.worst_slip_mps'] or 0)]
+    assert bars(out / 'summary.png', TAB_RED) == len(slipping) > 0, 'failed bags in red'
     return rows
+
+
+TAB_RED = (0xD6 / 255, 0x27 / 255, 0x28 / 255)
+"""matplotlib's tab:red, the summary's colour of a refused or damaged bag."""
+
+
+def bars(png: Path, colour: tuple) -> int:
+    """Count the separate runs of image columns that hold pixels of `colour`."""
+    image = matplotlib.image.imread(png)[:, :, :3]
+    columns = np.abs(image - colour).max(axis=2).min(axis=0) < 0.02
+    return int(np.count_nonzero(columns[1:] & ~columns[:-1]) + columns[0])
 
 
 def test_a_folder_of_bags_is_a_batch_and_a_bag_folder_is_not(tmp_path):

@@ -23,7 +23,7 @@ def test_joint_states_logged_with_2_ms_jitter_give_every_update(tmp_path):
     assert run(write_bag(tmp_path / 'jitter', jittered, urdf=urdf), '-o', tmp_path / 'b') == 0
     steady = len(read_bag(tmp_path / 'a')['/wbk/link_poses'])
     taken = len(read_bag(tmp_path / 'b')['/wbk/link_poses'])
-    assert steady == 1000 and taken >= 0.99 * steady, taken
+    assert steady == taken == 1000, taken
 
 
 def test_live_a_slightly_late_joint_state_is_skipped_and_counted_not_a_time_jump():

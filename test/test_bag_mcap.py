@@ -1,15 +1,20 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """wbk_bag on MCAP as converters and cut recordings leave it: order, damage, what is kept."""
+import bisect
 from pathlib import Path
 
+from mcap.exceptions import EndOfFile, RecordLengthLimitExceeded
 from mcap.reader import make_reader
+from mcap.records import Message
+from mcap.stream_reader import StreamReader
 import pytest
 from support.bag_files import motion, read_bag
 from support.mcap_files import CHUNK, data_end, records, write_mcap
 from support.robots import robot_urdf, TALOS
 from test_bag import run
 from wbk_ros.bag.cli import main as wbk_bag
+from wbk_ros.bag.input.order import LOG_ORDER_WINDOW
 from wbk_ros.core import RobotModel
 
 MODEL = RobotModel.from_file(robot_urdf(TALOS))
@@ -52,13 +57,39 @@ def test_an_mcap_stored_topic_after_topic_gives_every_update(tmp_path, messages,
     assert updates(tmp_path / 'out') == UPDATES
 
 
+def late_beyond(path: Path, window: int) -> int:
+    """Messages of a file that a sorted window of `window` releases after a later one."""
+    times = []
+    with open(path, 'rb') as stream:
+        try:
+            for record in StreamReader(stream).records:
+                if isinstance(record, Message):
+                    times.append(record.log_time)
+        except (EndOfFile, RecordLengthLimitExceeded):
+            pass  # the file ends after its data section: every message was read
+    held, late, last = [], 0, None
+    for log_ns in times:
+        bisect.insort(held, log_ns)
+        if len(held) > window:
+            released = held.pop(0)
+            late += last is not None and released < last
+            last = released if last is None else max(last, released)
+    return late
+
+
 def test_a_summary_less_mcap_out_of_order_beyond_the_window_says_so(
         tmp_path, messages, capsys):
     bag = write_mcap(tmp_path / 'cut.mcap', messages, URDF, by_topic=True, summary=False,
                      chunk_size=64 << 10)
-    assert wbk_bag([str(bag), '-o', str(tmp_path / 'out')]) in (0, 1)
+    assert wbk_bag([str(bag), '-o', str(tmp_path / 'out')]) == 0
     err = capsys.readouterr().err
-    assert 'out of log-time order' in err and err.count('out of log-time order') == 1, err
+    late = late_beyond(bag, LOG_ORDER_WINDOW)
+    assert late > 0, 'the file is out of order beyond the window'
+    assert err.count('out of log-time order') == 1, err
+    assert f'and {late} messages came out of log-time order' in err, err
+    written = updates(tmp_path / 'out')
+    assert f'wbk_bag: {written} updates written of {UPDATES} joint states read' in err, err
+    assert 0 < written < UPDATES
 
 
 def test_a_file_that_ends_cleanly_after_its_last_chunk_is_no_damage(tmp_path, messages):

@@ -3,6 +3,7 @@
 """wbk_bag never destroys an input or leaves a broken output, and checks its paths first."""
 import os
 from pathlib import Path
+import subprocess
 
 import pytest
 from support.bag_files import read_bag
@@ -70,13 +71,32 @@ def test_report_and_csv_are_not_overwritten_nor_the_same_file(tmp_path, capsys):
     assert not (tmp_path / 'a').exists() and not (tmp_path / 'b').exists()
 
 
-@pytest.mark.skipif(os.geteuid() == 0, reason='root writes anywhere')
-def test_unwritable_paths_are_refused_before_processing_as_a_user(tmp_path, capsys):
+@pytest.fixture
+def locked(tmp_path):
+    """Return a folder nobody may write in: a user's 0o500 folder; for root, a read-only mount."""
+    folder = tmp_path / 'locked'
+    folder.mkdir(mode=0o500)
+    if os.geteuid() != 0:
+        yield folder
+        return
+    mounted = subprocess.run(['mount', '-t', 'tmpfs', '-o', 'ro,size=64k', 'tmpfs', str(folder)],
+                             capture_output=True, text=True)
+    assert mounted.returncode == 0, f'root cannot mount a read-only folder: {mounted.stderr}'
+    try:
+        yield folder
+    finally:
+        subprocess.run(['umount', str(folder)], check=True)
+
+
+def test_unwritable_paths_are_refused_before_processing_even_for_root(tmp_path, locked, capsys):
     bag = talos_bag(tmp_path, count=20)
-    locked = tmp_path / 'locked'
-    locked.mkdir(mode=0o500)
+    assert not os.access(locked, os.W_OK)
     assert run(bag, '-o', tmp_path / 'out', '--report', locked / 'r.png') == 1
-    assert 'cannot write' in one_line(capsys)
+    report = locked / 'r.png'
+    assert one_line(capsys) == f'wbk_bag: cannot write {report}: {locked} is not writable'
+    assert run(bag, '-o', locked / 'out') == 1
+    assert one_line(capsys) == f'wbk_bag: cannot write {locked / "out"}: {locked} is not writable'
+    assert not (tmp_path / 'out').exists() and not any(locked.iterdir())
 
 
 def test_unwritable_paths_are_refused_before_processing(tmp_path, capsys):

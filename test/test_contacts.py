@@ -14,9 +14,6 @@ from wbk_ros.core.contacts import (
     UNMEASURED_VARIANCE,
 )
 
-needs_helper = pytest.mark.skipif(contacts._stance is None,
-                                  reason='_stance.c is not built in this tree')
-
 
 @pytest.fixture
 def without_helper(monkeypatch):
@@ -37,7 +34,6 @@ def solved_both_ways(monkeypatch, solve):
     return with_helper, solve()
 
 
-@needs_helper
 @pytest.mark.parametrize('rows', [3, 6])
 def test_forces_by_the_helper_equal_eigens_least_squares(talos, rows, monkeypatch):
     stacked, _, _ = talos_stack(talos, rows)
@@ -50,7 +46,6 @@ def test_forces_by_the_helper_equal_eigens_least_squares(talos, rows, monkeypatc
     assert np.allclose(helper.reshape(-1), lstsq, rtol=1e-9, atol=1e-9)
 
 
-@needs_helper
 def test_leg_odometry_by_the_helper_equals_eigens(talos, monkeypatch):
     stacked, _, v = talos_stack(talos, 6, seed=2)
     helper, eigen = solved_both_ways(monkeypatch, lambda: leg_odometry(stacked, 6, v))
@@ -84,7 +79,6 @@ def test_the_fit_is_the_least_squares_of_the_stance_rows(talos, without_helper):
     assert np.allclose(leg.covariance, variance * inverse, rtol=1e-9)
 
 
-@needs_helper
 def test_the_helper_refuses_wrong_shapes_and_non_float_arrays():
     helper = contacts._stance
     with pytest.raises(ValueError):

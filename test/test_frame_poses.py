@@ -12,9 +12,6 @@ from wbk_ros.core.frame_poses import FramePoseReader
 from wbk_ros.core.frame_velocities import FrameVelocityReader
 
 IDENTITY = np.concatenate((np.eye(3).ravel(), np.zeros(3)))
-compiled = pytest.mark.skipif(
-    frame_poses.compose_poses is None,
-    reason='the compiled helper is not built in this source tree (test_toolchain checks it is)')
 
 
 def quaternions_of(rotations: list) -> np.ndarray:
@@ -40,7 +37,6 @@ def half_turns() -> list:
             for angle in (np.pi, np.pi - 1e-9, -np.pi + 1e-7, np.pi / 2, 1e-12)]
 
 
-@compiled
 def test_half_turns_and_tiny_angles_match_eigen():
     rotations = half_turns() + [np.eye(3)]
     got = quaternions_of(rotations)
@@ -49,7 +45,6 @@ def test_half_turns_and_tiny_angles_match_eigen():
         assert quaternion[3] >= 0
 
 
-@compiled
 @settings(max_examples=200, deadline=None)
 @given(st.lists(st.tuples(*[st.floats(-4.0, 4.0)] * 3), min_size=1, max_size=40))
 def test_random_rotations_are_unit_and_rebuild_the_matrix(rotation_vectors):
@@ -69,7 +64,6 @@ def talos_placements(talos):
     return data, [talos.frame_id(name) for name in talos.link_names]
 
 
-@compiled
 def test_joint_placements_and_velocities_are_read_from_pinocchio_memory(talos):
     data, ids = talos_placements(talos)
     table, motions = frame_poses.placement_table(data.oMi), frame_poses.motion_table(data.v)
@@ -91,7 +85,6 @@ def test_items_not_back_to_back_in_memory_are_not_aliased():
     assert frame_poses.placement_table([pin.SE3.Random(), pin.SE3.Random()]) is None
 
 
-@compiled
 def test_poses_are_the_frames_placements_pinocchio_computes(talos):
     data, ids = talos_placements(talos)
     pin.updateFramePlacements(talos.pin_model, data)
@@ -102,7 +95,6 @@ def test_poses_are_the_frames_placements_pinocchio_computes(talos):
         assert pose[3:] == pytest.approx(eigen_quaternion(expected.rotation), abs=1e-15 * 8)
 
 
-@compiled
 def test_com_and_its_velocity_are_pinocchios(talos):
     data, _ = talos_placements(talos)
     out = np.empty((2, 3))
@@ -115,7 +107,6 @@ def test_com_and_its_velocity_are_pinocchios(talos):
     np.testing.assert_allclose(out, [expected, np.zeros(3)], rtol=0, atol=1e-14)
 
 
-@compiled
 @pytest.mark.parametrize('missing', ['placement_table', 'compose_poses'])
 def test_without_the_compiled_path_pinocchio_gives_the_same_poses(talos, monkeypatch, missing):
     data, ids = talos_placements(talos)
@@ -130,7 +121,6 @@ def test_without_the_compiled_path_pinocchio_gives_the_same_poses(talos, monkeyp
     assert (out[:, 6] >= 0).all()
 
 
-@compiled
 @pytest.mark.parametrize('with_velocity', [True, False])
 def test_without_the_compiled_path_pinocchio_gives_the_same_com(talos, monkeypatch,
                                                                 with_velocity):
@@ -144,7 +134,6 @@ def test_without_the_compiled_path_pinocchio_gives_the_same_com(talos, monkeypat
     np.testing.assert_allclose(plain, compiled, rtol=0, atol=1e-14)
 
 
-@compiled
 def test_translations_land_in_the_rows_the_parents_ask_for():
     table = np.arange(5 * 12, dtype=float).reshape(5, 12)
     table[:, :9] = np.eye(3).ravel()
@@ -155,7 +144,6 @@ def test_translations_land_in_the_rows_the_parents_ask_for():
     np.testing.assert_array_equal(out[:, 3:], [[0, 0, 0, 1]] * 3)
 
 
-@compiled
 def test_a_frame_placement_is_composed_after_its_joint_placement():
     joints, local = pin.SE3.Random(), pin.SE3.Random()
     out = np.empty((1, 7))
@@ -171,7 +159,6 @@ def read_only(array: np.ndarray) -> np.ndarray:
     return array
 
 
-@compiled
 @pytest.mark.parametrize('table, ids, out, error', [
     (np.zeros((2, 12)), np.array([2], dtype=np.intp), np.empty((1, 7)), IndexError),
     (np.zeros((2, 12)), np.array([-1], dtype=np.intp), np.empty((1, 7)), IndexError),
@@ -188,7 +175,6 @@ def test_wrong_buffers_are_refused_not_read_past(table, ids, out, error):
         frame_poses.compose_poses(table, ids, np.tile(IDENTITY, (len(ids), 1)), out)
 
 
-@compiled
 @pytest.mark.parametrize('arguments, error', [
     ((np.zeros((3, 12)), None, np.ones(2), np.zeros((3, 3)), np.empty((2, 3))), ValueError),
     ((np.zeros((3, 12)), np.zeros((2, 6)), np.ones(3), np.zeros((3, 3)), np.empty((2, 3))),
@@ -209,7 +195,6 @@ FRAMES = [pin.ReferenceFrame.LOCAL, pin.ReferenceFrame.WORLD,
           pin.ReferenceFrame.LOCAL_WORLD_ALIGNED]
 
 
-@compiled
 @pytest.mark.parametrize('reference_frame', FRAMES)
 def test_frame_twists_are_pinocchios(talos, reference_frame):
     data, _ = talos_placements(talos)
@@ -224,7 +209,6 @@ def test_frame_twists_are_pinocchios(talos, reference_frame):
     np.testing.assert_allclose(out, expected, rtol=0, atol=1e-13)
 
 
-@compiled
 def test_without_the_compiled_path_pinocchio_gives_the_same_twists(talos, monkeypatch):
     data, _ = talos_placements(talos)
     ids = [talos.frame_id('left_sole_link')]
@@ -244,7 +228,6 @@ def twist_arguments(velocities=(3, 6), parents=(0,), out=(1, 6), frame=1,
             np.zeros((1, 12)), np.empty(out), frame)
 
 
-@compiled
 @pytest.mark.parametrize('arguments, error', [
     (twist_arguments(parents=(3,)), IndexError),
     (twist_arguments(velocities=(2, 6)), ValueError),

@@ -3,6 +3,7 @@
 """The package's layout: no import cycle, small modules, every folder saying what it holds."""
 
 import ast
+import importlib
 from pathlib import Path
 
 from support.robots import PACKAGE_DIR
@@ -73,6 +74,11 @@ def find_cycle(graph: dict):
 def test_the_package_has_no_import_cycle():
     graph = {name: imports_of(name) for name in MODULES}
     assert find_cycle(graph) is None, ' -> '.join(find_cycle(graph))
+
+
+def test_every_compiled_helper_is_built():
+    for name in sorted(COMPILED):
+        assert importlib.import_module(name).__file__.endswith('.so'), name
 
 
 def test_a_cycle_through_a_local_import_is_found():

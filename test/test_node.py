@@ -104,11 +104,11 @@ def test_demo_stance_residual_stays_zero_through_a_step_while_the_swing_foot_mov
         stance_worst, swing_best = 0.0, 0.0
         for t in np.arange(0.0, STEP_PERIOD, 0.02):
             sample = gait.sample(t)
+            before = len(h.received['residual'])
             h.send(odometry(sample.base_pose, sample.base_twist, 'base_link', 1 + t),
                    joint_state(gait.joint_names, sample.joint_positions,
                                sample.joint_velocities, 1 + t))
-            assert h.spin_until(lambda: h.received['residual'] and
-                                h.received['residual'][-1] is not None)
+            assert h.spin_until(lambda: len(h.received['residual']) == before + 1)
             left, right = np.array(h.received['residual'][-1].data).reshape(2, 3)
             stance_worst = max(stance_worst, np.linalg.norm(left))
             swing_best = max(swing_best, np.linalg.norm(right))

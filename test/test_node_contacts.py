@@ -49,10 +49,10 @@ class Walk:
             publisher.publish(self.wrenches[side])
         assert self.h.spin_until(lambda: self.h.node.health.wrenches.total
                                  >= taken + len(self.wrench_publishers))
-        legs = len(self.legs)
+        legs, states = len(self.legs), len(self.states)
         self.h.send(self.odom, self.joints)
-        assert self.h.spin_until(lambda: len(self.legs) > legs)
-        assert self.h.spin_until(lambda: self.states and self.states[-1] is not None)
+        assert self.h.spin_until(lambda: len(self.legs) == legs + 1
+                                 and len(self.states) == states + 1)
         return sample, list(self.states[-1].data), self.legs[-1]
 
 

@@ -7,6 +7,7 @@ import subprocess
 import sys
 import time
 
+import pinocchio as pin
 import pytest
 from rcl_interfaces.msg import Parameter as ParameterMsg, ParameterType, ParameterValue
 from rcl_interfaces.srv import GetParameters, SetParameters
@@ -18,6 +19,9 @@ from wbk_ros.core import RobotModel
 
 WBK_NODE = str(Path(sys.executable).parent / 'wbk_node')
 MODEL = RobotModel.from_file(DEMO_URDF)
+DEMO_WEIGHT_N = 9.81 * pin.computeTotalMass(
+    pin.buildModelFromUrdf(str(DEMO_URDF), pin.JointModelFreeFlyer()))
+"""m g of the demo robot, from Pinocchio's own reading of its URDF: on = m g / (2 n), n = 2."""
 LEGS = [n for n in MODEL.joint_names if n.startswith(('l_', 'r_'))]
 UPPER = [n for n in MODEL.joint_names if n not in LEGS]
 POSE = [0.0, 0.0, 0.9, 0.0, 0.0, 0.0, 1.0]
@@ -155,8 +159,8 @@ def test_diagnostics_carry_the_fully_qualified_node_name():
      '"foot_left_1"'),
     (['-p', 'contact_frames:=[l_sole, r_sole]', '-p', 'contact_detection:=wrench',
       '-p', 'contact_force_off:=500.0'],
-     'parameter "contact_force_off" (500 N) must be below "contact_force_on" (derived 143.9 N) '
-     'for model "wbk_demo_humanoid"'),
+     'parameter "contact_force_off" (500 N) must be below "contact_force_on" (derived '
+     f'{DEMO_WEIGHT_N / 4:.1f} N) for model "wbk_demo_humanoid"'),
 ])
 def test_a_bad_type_at_start_up_exits_1_in_one_line(ros_args, line):
     result = subprocess.run([WBK_NODE, '--ros-args', '-p', f'urdf_path:={DEMO_URDF}',

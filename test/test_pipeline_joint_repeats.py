@@ -100,7 +100,6 @@ def counting(monkeypatch):
     return merge
 
 
-@pytest.mark.skipif(state_module._merge is None, reason='the compiled helper is not built')
 def test_repeats_give_the_outputs_state_and_counts_of_the_long_way(counting):
     taking, reference = processor(repeats=True), processor(repeats=False)
     rng = np.random.default_rng(7)
@@ -137,24 +136,30 @@ def test_repeats_give_the_outputs_state_and_counts_of_the_long_way(counting):
     assert counting.bases > 200, 'most odometry repeats the last layout'
 
 
-@pytest.mark.skipif(state_module._merge is None, reason='the compiled helper is not built')
 def test_a_message_without_velocities_stops_the_repeats_until_the_velocities_are_known(
         counting):
-    p = processor(repeats=True)
-    p.on_odometry(serialize_message(odometry(POSE, [0] * 6, 'base_link', 1.0)), 0)
+    p, reference = processor(repeats=True), processor(repeats=False)
+    for each in (p, reference):
+        each.on_odometry(serialize_message(odometry(POSE, [0] * 6, 'base_link', 1.0)), 0)
     rng = np.random.default_rng(1)
     kinds = ['legs', 'upper', 'legs', 'upper', 'legs', 'no velocity', 'legs', 'upper', 'legs',
              'upper']
-    taken = []
+    taken_while_unknown = 0
     for i, kind in enumerate(kinds):
-        before = counting.taken
-        p.on_joint_state(message(kind, 1.0 + 0.01 * i, rng), 0)
-        taken.append(counting.taken - before)
-        assert p.state.has_velocity == (i not in (0, 5, 6)), i
-    assert taken == [0, 0, 0, 1, 1, 0, 0, 0, 0, 1]
+        data, before = message(kind, 1.0 + 0.01 * i, rng), counting.taken
+        unknown = not p.state.joint_velocities_complete
+        p.on_joint_state(data, 0)
+        reference.on_joint_state(data, 0)
+        if unknown:
+            taken_while_unknown += counting.taken - before
+        assert p.state.has_velocity == reference.state.has_velocity, i
+        assert np.array_equal(p.state.q, reference.state.q), i
+        assert np.array_equal(p.state.v, reference.state.v), i
+        assert p.sink.sent == reference.sink.sent, i
+    assert taken_while_unknown == 0, 'a message was taken while a joint velocity was unknown'
+    assert counting.taken > 0, 'the repeats resume once every velocity is known'
 
 
-@pytest.mark.skipif(state_module._merge is None, reason='the compiled helper is not built')
 def test_the_state_offers_a_taker_once_every_joint_is_known_and_it_merges_as_set_joints():
     state, reference, reader = RobotState(MODEL), RobotState(MODEL), JointStateReader()
     rng = np.random.default_rng(3)

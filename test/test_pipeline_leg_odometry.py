@@ -55,7 +55,7 @@ def coverage(solo12, feet, seed):
 @pytest.mark.parametrize('feet', [['FL_FOOT'], ['FL_FOOT', 'HR_FOOT']])
 def test_the_covariance_bounds_the_error_of_a_borrowed_angular_velocity(solo12, feet):
     share, distances = coverage(solo12, feet, seed=len(feet))
-    assert share >= 0.97, (share, sorted(distances)[-10:])
+    assert share == 1.0, (share, sorted(distances)[-10:])
 
 
 def test_with_two_point_feet_only_the_rotation_about_their_line_is_borrowed(solo12):

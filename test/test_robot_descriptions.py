@@ -1,6 +1,7 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """Every real robot description: loads and matches an independent model, or one-line refusal."""
+from importlib.metadata import files
 import math
 import xml.etree.ElementTree as ElementTree
 
@@ -120,7 +121,10 @@ def test_every_example_robot_loads_and_matches_or_is_refused_in_one_line(relativ
 
 
 def test_all_example_robots_are_swept_and_the_name_sharing_ones_load():
-    assert len(ROBOTS) == 69
+    marker = '/robots/'
+    shipped = sorted(str(file).split(marker, 1)[1] for file in files('example-robot-data')
+                     if str(file).endswith('.urdf') and marker in str(file))
+    assert shipped and ROBOTS == shipped, 'the sweep covers every URDF the data wheel installs'
     assert set(MUST_LOAD) <= set(ROBOTS) - set(REFUSED)
 
 

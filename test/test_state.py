@@ -105,6 +105,12 @@ def test_base_frame_pose_converts_to_the_root(model):
         np.array([[0, 1, 0], [-1, 0, 0], [0, 0, 1]]), abs=1e-15)
 
 
+DOCUMENTED_REASON = {LengthMismatchError: 'length_mismatch', NonFiniteError: 'non_finite',
+                     OutOfRangeError: 'out_of_range', ZeroQuaternionError: 'zero_quaternion',
+                     NonUnitQuaternionError: 'non_unit_quaternion'}
+"""The rejection counters the README lists, by the error that counts in them."""
+
+
 @pytest.mark.parametrize('call, error', [
     (lambda s: s.set_joints(['j_rev', 'j_pri'], [1.0]), LengthMismatchError),
     (lambda s: s.set_joints(['j_rev'], [0.0], [1.0, 2.0]), LengthMismatchError),
@@ -126,7 +132,9 @@ def test_bad_inputs_raise_their_specific_error_and_change_nothing(model, call, e
     before_q, before_v = state.q.copy(), state.v.copy()
     with pytest.raises(error) as raised:
         call(state)
-    assert raised.value.reason == error.reason
+    assert type(raised.value) is error
+    assert raised.value.reason == DOCUMENTED_REASON[error]
+    assert str(raised.value) and '\n' not in str(raised.value)
     assert np.array_equal(state.q, before_q) and np.array_equal(state.v, before_v)
     assert not state.base_known
 

@@ -12,8 +12,6 @@ from support.robots import fixture_urdf, robot_urdf, TALOS
 from wbk_ros.core import RobotModel, RobotState, StateError
 from wbk_ros.core import state as state_module
 
-pytestmark = pytest.mark.skipif(state_module._merge is None, reason='_merge.c not built')
-
 
 def both_states(model: RobotModel, base_frame: str = None) -> tuple:
     return RobotState(model, base_frame), RobotState(model, base_frame)
