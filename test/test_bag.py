@@ -198,8 +198,9 @@ def test_report_png_has_a_panel_per_contact_and_csv_holds_the_bag_numbers(tmp_pa
                     'slip_threshold:=0.2', '--report', str(tmp_path / 'r.png'),
                     '--csv', str(tmp_path / 'r.csv')]) == 0
     width, height = png_size(tmp_path / 'r.png')
-    assert wbk_bag([str(bag), '-o', str(tmp_path / 'one'), '-p', 'contact_frames:=[left_sole_link]',
-                    '--report', str(tmp_path / 'one.png'), '--quiet']) == 0
+    assert wbk_bag([str(bag), '-o', str(tmp_path / 'one'), '-p',
+                    'contact_frames:=[left_sole_link]', '--report', str(tmp_path / 'one.png'),
+                    '--quiet']) == 0
     one_width, one_height = png_size(tmp_path / 'one.png')
     panel = height - one_height
     assert width == one_width and panel > 0, 'a contact more is a panel more, as wide'

@@ -172,3 +172,15 @@ def test_batch_options_in_a_single_run_and_ray_missing_are_said_in_one_line(
     assert run(folder, '-o', tmp_path / 'out', '-p', CONTACTS, '--ray') == 1
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and 'pip install -r requirements-ray.txt' in err, err
+
+
+def test_two_bags_of_one_name_in_a_batch_are_refused_before_anything_runs(tmp_path, capsys):
+    model = RobotModel.from_file(robot_urdf(TALOS))
+    urdf = robot_urdf(TALOS).read_text()
+    first = write_bag(tmp_path / 'monday' / 'walk', motion(model, 50), 'mcap', urdf=urdf)
+    second = write_bag(tmp_path / 'tuesday' / 'walk', motion(model, 50), 'mcap', urdf=urdf)
+    assert run(tmp_path / 'monday', tmp_path / 'tuesday', '-o', tmp_path / 'out') == 1
+    err = capsys.readouterr().err.strip()
+    assert err == (f'wbk_bag: two bags are named walk ({first}, {second}): their outputs '
+                   'would share OUTDIR/walk'), err
+    assert not (tmp_path / 'out').exists()

@@ -8,8 +8,10 @@ import subprocess
 import sys
 import time
 
+from nav_msgs.msg import Odometry
 import numpy as np
 import pytest
+from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
@@ -244,3 +246,75 @@ def test_a_best_effort_publisher_is_reported_until_the_qos_override_takes_it():
         assert taking.node.health.events['incompatible_qos'] == 0
     finally:
         taking.close()
+
+
+class FailsOnce:
+    """A listener whose first update raises, as a bug in a callback would."""
+
+    def __init__(self):
+        self.raised = False
+
+    def __getattr__(self, name):
+        return lambda *args: None
+
+    def on_update(self, result) -> None:
+        if not self.raised:
+            self.raised = True
+            raise RuntimeError('a bug in a callback')
+
+
+def test_after_an_internal_error_the_executor_keeps_spinning_and_publishing(demo):
+    h, gait = demo
+    h.node.processor.add_listener(FailsOnce())
+    before = len(h.received['poses'])
+    h.send(*valid_pair(gait, 0.0))
+    assert h.node.health.events['internal_error'] == 1
+    for t in (0.01, 0.02, 0.03):
+        h.send(*valid_pair(gait, t))
+    assert len(h.received['poses']) == before + 4
+    assert h.node.health.events['internal_error'] == 1
+    assert h.diagnostics()['inputs'][2]['event: internal_error'] == '1'
+
+
+def test_a_best_effort_odometry_is_taken_under_its_qos_override():
+    h = Harness({'urdf_path': str(DEMO_URDF),
+                 'qos_overrides./odom.subscription.reliability': 'best_effort'})
+    try:
+        publisher = h.tester.create_publisher(Odometry, 'odom', BEST_EFFORT)
+        assert h.spin_until(lambda: publisher.get_subscription_count() > 0, timeout=10)
+        gait = SteppingGait(RobotModel.from_file(DEMO_URDF))
+        publisher.publish(valid_pair(gait, 0.0)[0])
+        assert h.spin_until(lambda: h.node.health.odometry.total == 1)
+        assert h.node.processor.state.base_known
+        assert h.node.health.events['incompatible_qos'] == 0
+    finally:
+        h.close()
+
+
+def poses_in(h, gait, seconds: float, rate: float, t0: float) -> tuple:
+    """Send joint states (and odometry) at about `rate` for `seconds`: (sent, poses published)."""
+    before, start = len(h.received['poses']), time.monotonic()
+    sent = 0
+    while time.monotonic() - start < seconds:
+        odom, joints = valid_pair(gait, t0 + 0.001 * sent)
+        h.pub_odom.publish(odom)
+        h.pub_joints.publish(joints)
+        sent += 1
+        h.spin_for(1.0 / rate)
+    h.spin_for(0.2)
+    return sent, len(h.received['poses']) - before
+
+
+def test_publish_rate_caps_the_outputs_live_and_follows_its_parameter():
+    h = Harness({'urdf_path': str(DEMO_URDF), 'publish_rate': 20.0})
+    try:
+        assert h.connected()
+        gait = SteppingGait(RobotModel.from_file(DEMO_URDF))
+        h.send(*valid_pair(gait, 0.0), expect_poses=False)
+        sent, published = poses_in(h, gait, 2.0, 200.0, t0=0.01)
+        assert sent > 100 and 32 <= published <= 42, (sent, published, 'about 20 Hz for 2 s')
+        assert h.node.set_parameters([Parameter('publish_rate', value=0.0)])[0].successful
+        sent, published = poses_in(h, gait, 1.0, 50.0, t0=10.0)
+        assert published == sent, 'publish_rate 0: a pose for every joint state'
+    finally:
+        h.close()

@@ -1,6 +1,7 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """A URDF without <inertial> (total mass 0): said once, no CoM, no NaN, thresholds asked for."""
+import csv
 import logging
 import math
 import re
@@ -88,3 +89,22 @@ def test_wbk_bag_on_a_massless_model(tmp_path, capsys):
                     '--quiet']) == 1
     err = capsys.readouterr().err.strip()
     assert 'has no mass' in err and '\n' not in err, err
+
+
+def test_wbk_bag_report_csv_and_batch_of_a_massless_model_hold_no_nan(tmp_path, capsys):
+    bag = write_bag(tmp_path / 'in' / 'walk', motion(MODEL, 20), urdf=MASSLESS)
+    contacts = ('-p', 'contact_frames:=[l_sole, r_sole]')
+    assert wbk_bag([str(bag), '-o', str(tmp_path / 'out'), *contacts, '--quiet',
+                    '--csv', str(tmp_path / 'u.csv'), '--report', str(tmp_path / 'r.png')]) == 0
+    with open(tmp_path / 'u.csv') as stream:
+        rows = list(csv.DictReader(stream))
+    assert len(rows) == 20
+    assert all(row[f'com{part}.{axis}'] == '' for row in rows for part in ('', '_velocity')
+               for axis in 'xyz'), 'no CoM without mass: empty cells'
+    assert all(value != '' for row in rows for key, value in row.items()
+               if not key.startswith('com'))
+    assert 'nan' not in (tmp_path / 'u.csv').read_text().lower()
+    assert (tmp_path / 'r.png').read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+    assert wbk_bag([str(tmp_path / 'in'), '-o', str(tmp_path / 'batch'), *contacts]) == 0
+    summary = (tmp_path / 'batch' / 'summary.csv').read_text()
+    assert 'nan' not in summary.lower() and 'walk' in summary

@@ -21,6 +21,7 @@ from wbk_ros.bag.batch import runner as batch
 from wbk_ros.bag.batch.tasks import IN_BAG_FOLDER, is_batch
 from wbk_ros.bag.run.driver import EXIT_REFUSED, run_one
 from wbk_ros.bag.run.settings import RunSettings
+from wbk_ros.pipeline.ingest.interrupts import interrupted, note_interrupts
 
 EXIT_INTERRUPTED = 130
 
@@ -109,15 +110,24 @@ def main(args: Optional[list] = None) -> int:
     logger.addHandler(handler)
     logger.setLevel(logging.ERROR if options.quiet else logging.WARNING)
     logger.propagate = False
+    note_interrupts()
     try:
         if options.batch:
             return batch.run_batch(options)
         return _run(options)
+    except Exception:  # noqa: B902 - an interrupt a library call turned into another error
+        if not interrupted():
+            raise
+        return _interrupted()
     except KeyboardInterrupt:
-        print('wbk_bag: interrupted; outputs not finished were not written', file=sys.stderr)
-        return EXIT_INTERRUPTED
+        return _interrupted()
     finally:
         logger.removeHandler(handler)
+
+
+def _interrupted() -> int:
+    print('wbk_bag: interrupted; outputs not finished were not written', file=sys.stderr)
+    return EXIT_INTERRUPTED
 
 
 def _run(options: RunSettings) -> int:

@@ -16,7 +16,13 @@ class _Stopped(Exception):
     """A SIGINT or SIGTERM arrived before rclpy took over the signals."""
 
 
+_stopped = []
+"""The signal that stopped start-up, once one did: a C extension's import may turn the exception
+into another (`ImportError: initialization failed`)."""
+
+
 def _stop(signum, frame) -> None:
+    _stopped.append(signum)
     raise _Stopped()
 
 
@@ -33,8 +39,10 @@ def main(args: list = None) -> int:
         signal.signal(sig, _stop)
     try:
         return _run(sys.argv if args is None else args)
-    except _Stopped:
-        return 0
+    except Exception:  # noqa: B902 - whatever a stopped import became
+        if _stopped:
+            return 0
+        raise
 
 
 def _run(argv: list) -> int:

@@ -26,6 +26,8 @@ COLUMNS = int(PANEL_INCHES[0] * DPI)
 """Pixel columns of a panel: the plot keeps at most twice as many buckets."""
 FIRST_BUCKET_NS = 1_000_000
 """Width of a bucket until the run outgrows 2 x COLUMNS of them; it then doubles."""
+NO_COM = np.full(3, np.nan)
+"""The CoM series of a model without mass: nothing to plot."""
 LISTED_EVENTS = 10
 """Slip events listed by time in the summary; the rest are counted."""
 
@@ -132,12 +134,21 @@ class RunTally:
                 + ['com.x', 'com.y', 'com.z', 'com_velocity.x', 'com_velocity.y',
                    'com_velocity.z'])
 
-    def add(self, log_ns: int, residual: np.ndarray, com: np.ndarray,
-            com_velocity: np.ndarray, states: Sequence[int]) -> None:
-        """Take one update's numbers: (contacts, rows) J_c v, CoM, its velocity, states."""
+    def add(self, log_ns: int, residual: np.ndarray, com: Optional[np.ndarray],
+            com_velocity: Optional[np.ndarray], states: Sequence[int]) -> None:
+        """
+        Take one update's numbers: (contacts, rows) J_c v, CoM, its velocity, states.
+
+        A model without mass has no CoM (None): empty CSV cells, a gap in the plot.
+        """
+        if com is None:
+            com = com_velocity = NO_COM
+            com_cells = ('',) * 6
+        else:
+            com_cells = (*map(repr, com.tolist()), *map(repr, com_velocity.tolist()))
         if self._csv is not None:
             self._csv.writerow([log_ns, *map(repr, residual.reshape(-1).tolist()), *states,
-                                *map(repr, com.tolist()), *map(repr, com_velocity.tolist())])
+                                *com_cells])
         if self._first_ns is None:
             self._first_ns = log_ns
         seconds = (log_ns - self._first_ns) * 1e-9

@@ -6,6 +6,7 @@ from collections import Counter
 from typing import Optional
 
 from wbk_ros.bag.report import run_report as report
+from wbk_ros.core import RobotModel
 from wbk_ros.pipeline.estimate.result import UpdateResult
 from wbk_ros.pipeline.ingest.events import ProcessorListener
 
@@ -23,13 +24,19 @@ class RunEvents(ProcessorListener):
         """Inputs refused, by reason."""
         self.damaged = False
         """A message was refused as malformed: in a bag that is damage (rmw wrote whole CDR)."""
+        self.has_mass = True
+        """The model in use has mass: its CoM is a number."""
+
+    def on_model(self, model: RobotModel) -> None:
+        """Note whether the new model has a CoM."""
+        self.has_mass = model.mass > 0
 
     def on_update(self, result: UpdateResult) -> None:
         """Count the update; keep its numbers for the report when it had velocities."""
         self.updates += 1
         k = result.kinematics
         if self.tally is not None and k.has_velocity:
-            com, com_velocity = k.com(), k.com_velocity()
+            com, com_velocity = (k.com(), k.com_velocity()) if self.has_mass else (None, None)
             self.tally.add(result.received_ns, k.contact_residual().reshape(-1, self.rows),
                            com, com_velocity, result.contact_states)
 

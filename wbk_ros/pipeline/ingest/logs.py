@@ -11,6 +11,8 @@ import logging
 import time
 from typing import Callable, Protocol
 
+from wbk_ros.pipeline.ingest.interrupts import interrupted
+
 LOG_THROTTLE = 1.0
 """Seconds between two logs of the same input problem."""
 
@@ -30,6 +32,8 @@ def guarded(method: Callable) -> Callable:
         try:
             return method(self, *args)
         except Exception as error:  # noqa: B902 - an input must never stop the node
+            if interrupted():
+                raise KeyboardInterrupt from None
             self.health.events['internal_error'] += 1
             self.log.error(f'{method.__name__} failed: {error!r}',
                            throttle_duration_sec=LOG_THROTTLE)
