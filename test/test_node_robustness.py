@@ -119,9 +119,13 @@ def test_stamp_going_backwards_drops_the_odometry_pairing_until_new_odometry(dem
 def test_odometry_silence_warns_after_the_timeout_and_recovers(demo):
     h, gait = demo
     h.send(*valid_pair(gait, 0.0))
-    h.spin_for(0.3)
-    level, message, _ = h.diagnostics()['inputs']
-    assert (level, message) == (1, 'no odometry for longer than odom_timeout')
+    reports, t = len(h.received['diagnostics']), 0.0
+    while len(h.received['diagnostics']) < reports + 2 and t < 5.0:
+        t += 0.02
+        h.send(None, valid_pair(gait, t)[1])
+        h.spin_for(0.01)
+    inputs = h.received['diagnostics'][-1].status[1]
+    assert (ord(inputs.level), inputs.message) == (1, 'no odometry for longer than odom_timeout')
     reports = len(h.received['diagnostics'])
     deadline = time.monotonic() + 4.0
     while len(h.received['diagnostics']) < reports + 2 and time.monotonic() < deadline:

@@ -9,7 +9,6 @@ helper was not built (a source tree imported as it is) numpy does the same.
 
 from dataclasses import dataclass
 import functools
-import math
 from typing import Callable, Optional, Sequence
 
 import numpy as np
@@ -20,11 +19,9 @@ from wbk_ros.core.errors import (
     DuplicateNameError,
     LengthMismatchError,
     NoKnownJointsError,
-    NonFiniteError,
-    NonUnitQuaternionError,
-    OutOfRangeError,
-    ZeroQuaternionError,
 )
+from wbk_ros.core.input_values import (
+    check_values, MAX_MAGNITUDE, QUATERNION_NORM_TOLERANCE, unit_quaternion, within, ZERO_NORM)
 from wbk_ros.core.model import JointKind, RobotModel
 
 try:
@@ -32,12 +29,6 @@ try:
 except ImportError:
     _merge = None
 
-QUATERNION_NORM_TOLERANCE = 1e-3
-"""A quaternion with |norm - 1| below this is normalized; above it is refused."""
-ZERO_NORM = 1e-6
-MAX_MAGNITUDE = 1e12
-"""Largest accepted |value| [m, rad, m/s, rad/s]: beyond any robot, and far from overflowing
-the products the kinematics take of it (found by a property test: v = 1.5e308 made J v inf)."""
 MAX_CACHED_LAYOUTS = 32
 """Distinct name lists remembered; real publishers send one or a few."""
 
@@ -114,6 +105,34 @@ class RobotState:
         """Take odometry of another base frame: joint values are kept, the base is forgotten."""
         self._set_base_frame(base_frame or self.model.root_link)
         self.forget_base()
+
+    def take_values(self, previous: 'RobotState') -> None:
+        """
+        Keep what `previous`, the state of the model before, held where this model has it.
+
+        Joints of the same name and kind keep their position, velocity and effort (and whether
+        each is known); the base its pose and twist where both bases float from the same frame.
+        """
+        model, old = self.model, previous.model
+        for name, slot in model.joint_slots.items():
+            before = old.joint_slots.get(name)
+            if before is None or before.kind is not slot.kind:
+                continue
+            width = 1 if slot.kind is JointKind.SCALAR else 2
+            self.q[slot.idx_q:slot.idx_q + width] = previous.q[before.idx_q:before.idx_q + width]
+            self.v[slot.idx_v], self.tau[slot.idx_v] = previous.v[before.idx_v], previous.tau[
+                before.idx_v]
+            i, j = self._slot_index[name], previous._slot_index[name]
+            self._position_known[i] = previous._position_known[j]
+            self._velocity_known[i] = previous._velocity_known[j]
+            self._effort_known[i] = previous._effort_known[j]
+        self._joints_complete = bool(self._position_known.all())
+        self._velocities_complete = bool(self._velocity_known.all())
+        self._efforts_complete = bool(self._effort_known.all())
+        if (model.floating_base and old.floating_base and previous.base_known
+                and previous.base_frame == self.base_frame):
+            self.q[:7], self.v[:6] = previous.q[:7], previous.v[:6]
+            self.twist_covariance, self.base_known = previous.twist_covariance, True
 
     def forget_base(self) -> None:
         """Drop the base pose and twist (a floating base waits for new odometry)."""
@@ -212,8 +231,8 @@ class RobotState:
 
     def _set_base_values(self, values: tuple) -> None:
         """Check and write base pose and twist (13 values) without the compiled helper."""
-        _check_values(values, 'base pose or twist')
-        pose = (*values[:3], *_unit_quaternion(*values[3:7]))
+        check_values(values, 'base pose or twist')
+        pose = (*values[:3], *unit_quaternion(*values[3:7]))
         if self._base_is_root:
             self.q[0:7] = pose
             self.v[0:6] = values[7:]
@@ -243,11 +262,11 @@ class RobotState:
         vel = _flat(velocities, layout.size, 'velocity')
         if efforts is not None:
             efforts = _flat(efforts, layout.size, 'effort')
-            _check_values(efforts, 'joint effort')
+            check_values(efforts, 'joint effort')
         if (_merge.joints(pos, vel, *layout.maps, self.q, self.v, MAX_MAGNITUDE)
                 if _merge is not None else _merge_joints(pos, vel, layout.maps, self.q, self.v)):
-            _check_values(pos, 'joint position')
-            _check_values(vel, 'joint velocity')
+            check_values(pos, 'joint position')
+            check_values(vel, 'joint velocity')
         if efforts is not None:
             self._set_efforts(layout, efforts or None)
         if pos and not self._joints_complete:
@@ -356,7 +375,7 @@ def _flat(values: Sequence[float], size: int, what: str) -> Sequence[float]:
 def _merge_joints(positions: Sequence[float], velocities: Sequence[float], maps: tuple,
                   q: np.ndarray, v: np.ndarray) -> int:
     """Do what `_merge.joints` does, with numpy: 1 (nothing written) if a value is refused."""
-    if not (_within(positions) and _within(velocities)):
+    if not (within(positions) and within(velocities)):
         return 1
     scalar_from, scalar_to, cos_from, cos_to, v_from, v_to = maps
     if len(positions):
@@ -367,31 +386,3 @@ def _merge_joints(positions: Sequence[float], velocities: Sequence[float], maps:
     if len(velocities):
         v[v_to] = np.asarray(velocities, dtype=float)[v_from]
     return 0
-
-
-def _within(values: Sequence[float]) -> bool:
-    return all(abs(value) <= MAX_MAGNITUDE for value in values)
-
-
-def _check_values(values: Sequence[float], what: str) -> None:
-    """
-    Refuse NaN, Inf and magnitudes beyond MAX_MAGNITUDE.
-
-    A sum of magnitudes within the bound holds every magnitude within it (and is NaN for a NaN),
-    so the values are looked at one by one only when it is not.
-    """
-    if not sum(map(abs, values)) <= MAX_MAGNITUDE:
-        if not all(map(math.isfinite, values)):
-            raise NonFiniteError(f'{what} contains NaN or Inf')
-        if max(map(abs, values)) > MAX_MAGNITUDE:
-            raise OutOfRangeError(f'{what} has a value beyond {MAX_MAGNITUDE:g}')
-
-
-def _unit_quaternion(x: float, y: float, z: float, w: float) -> tuple:
-    """Normalize a quaternion that is within tolerance of unit norm; refuse others."""
-    norm = math.hypot(x, y, z, w)
-    if norm < ZERO_NORM:
-        raise ZeroQuaternionError('orientation quaternion has zero norm')
-    if abs(norm - 1.0) >= QUATERNION_NORM_TOLERANCE:
-        raise NonUnitQuaternionError(f'orientation quaternion has norm {norm:.6g}, not 1')
-    return x / norm, y / norm, z / norm, w / norm

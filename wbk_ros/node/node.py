@@ -20,10 +20,10 @@ from wbk_ros.core import ConfigError, ContactDetection, FrameError, ModelError
 from wbk_ros.node import parameters
 from wbk_ros.node.publisher_sink import PublisherSink
 from wbk_ros.node.qos import INPUT_QOS, INPUT_QOS_OVERRIDES, LATCHED_QOS
-from wbk_ros.pipeline.config.fits import check_fits, DoesNotFit
+from wbk_ros.pipeline.config.fits import fit_problems
 from wbk_ros.pipeline.config.model_source import description_model, model_of
 from wbk_ros.pipeline.config.parameters import (
-    config_from_values, fits_model, Rebuilds, rebuilt_by, SPEC)
+    Config, config_from_values, config_values, fits_model, Rebuilds, rebuilt_by, SPEC)
 from wbk_ros.pipeline.encode import outputs
 from wbk_ros.pipeline.encode.topic_names import wrench_topic
 from wbk_ros.pipeline.health.diagnostics import diagnostics_message, take_snapshot
@@ -48,6 +48,8 @@ class WbkNode(Node):
         self.log = self.get_logger()
         self._accepted_model = None
         """A description the parameter check built, applied after the change."""
+        self._undoing = False
+        """A failed change is being undone: its stored values are set back, nothing applied."""
         config = parameters.declare(self)
         self.sink = PublisherSink(self)
         self.processor = InputProcessor(config, self.sink, self._now_ns, self.log)
@@ -172,38 +174,60 @@ class WbkNode(Node):
         proposed = parameters.values(self)
         proposed.update({p.name: p.value for p in changed})
         names = {p.name for p in changed}
+        new_description = ('robot_description' in names and proposed['robot_description']
+                           and proposed['robot_description'] != self.processor.description)
         try:
             config = config_from_values(proposed)
             model = self.model
-            if 'robot_description' in names and config.robot_description:
+            if new_description:
                 try:
                     model = description_model(config.robot_description, config)
                 except ModelError as error:
                     self.processor.refuse_description(str(error))
                     raise
             if model is not None and fits_model(names):
-                try:
-                    check_fits(model, config)
-                except DoesNotFit as error:
-                    if 'robot_description' in names:
-                        self.processor.refuse_description(f'model "{model.name}": {error}')
-                    raise
+                problems = self._problems(model, config, names, new_description)
+                if problems:
+                    if new_description:
+                        self.processor.refuse_description(f'model "{model.name}": {problems}')
+                    raise ConfigError(problems)
         except (ConfigError, FrameError, ModelError) as error:
             return SetParametersResult(successful=False, reason=str(error))
-        self._accepted_model = model if 'robot_description' in names else None
+        self._accepted_model = model if new_description else None
         return SetParametersResult(successful=True)
+
+    def _problems(self, model, config: Config, names: set, new_model: bool) -> str:
+        """
+        Say why the change does not fit the model ('' where it does).
+
+        Where the parameters in force fit the model, every parameter must still fit; where they
+        do not (a new robot on the topic), each changed one is judged on its own, so the model
+        can be reached one `ros2 param set` at a time.
+        """
+        problems = fit_problems(model, config)
+        if not new_model and self.processor.state is None:
+            problems = {name: why for name, why in problems.items() if name in names}
+        return '; '.join(problems.values())
 
     @guarded
     def _apply_parameters(self, changed: list) -> None:
-        """Rebuild what the change invalidates; keep the rest of the held state."""
+        """Rebuild what the change invalidates, or, where that fails, undo the change whole."""
         names = {p.name for p in changed if p.name in SPEC}
-        if not names:
+        if not names or self._undoing:
             return
-        config = config_from_values(parameters.values(self))
+        before = self.processor.config
+        try:
+            self._apply(config_from_values(parameters.values(self)), names)
+        except Exception as error:  # noqa: B902 - a failed change is undone, the node goes on
+            self.health.events['internal_error'] += 1
+            self.log.error(f'applying {", ".join(sorted(names))} failed, undone: {error!r}')
+            self._undo(before, names)
+
+    def _apply(self, config: Config, names: set) -> None:
         model, self._accepted_model = self._accepted_model, None
         if model is not None:
             self.processor.config = config
-            self.processor.use_model(model)
+            self.processor.use_model(model, config.robot_description)
         else:
             self.processor.reconfigure(config, names)
         rebuilds = rebuilt_by(names)
@@ -211,3 +235,15 @@ class WbkNode(Node):
             self._set_rate_timer()
         if Rebuilds.WRENCH_INPUTS in rebuilds:
             self._subscribe_wrenches()
+
+    def _undo(self, before: Config, names: set) -> None:
+        """Put the parameters in force before a change back: processor, stored values, inputs."""
+        self.processor.config = before
+        values = config_values(before)
+        self._undoing = True
+        try:
+            self.set_parameters([parameters.typed(name, values[name]) for name in sorted(names)])
+        finally:
+            self._undoing = False
+        self._set_rate_timer()
+        self._subscribe_wrenches()

@@ -43,6 +43,13 @@ def values(node: Node) -> dict:
     return {parameter.name: parameter.value for parameter in node.get_parameters(list(SPEC))}
 
 
+def typed(name: str, value: Any) -> Parameter:
+    """Return a parameter of the node in its declared type."""
+    kind = SPEC[name].kind
+    return Parameter(name, PARAMETER_TYPE[kind],
+                     list(value) if kind is Kind.STRING_LIST else value)
+
+
 def normalized(parameter: Parameter) -> Parameter:
     """Return the parameter in its declared type; itself when unfit (validation says why)."""
     if parameter.name not in SPEC:
@@ -51,6 +58,4 @@ def normalized(parameter: Parameter) -> Parameter:
         value: Any = coerce(parameter.name, parameter.value)
     except ConfigError:
         return parameter
-    kind = SPEC[parameter.name].kind
-    return Parameter(parameter.name, PARAMETER_TYPE[kind],
-                     list(value) if kind is Kind.STRING_LIST else value)
+    return typed(parameter.name, value)

@@ -26,6 +26,13 @@ def check_fits(model: RobotModel, config: Config) -> None:
     Per parameter, the first reason: a frame the model lacks; then frames whose topic tokens
     collide; then thresholds that do not fit its mass.
     """
+    problems = fit_problems(model, config)
+    if problems:
+        raise DoesNotFit(problems)
+
+
+def fit_problems(model: RobotModel, config: Config) -> dict:
+    """Return {parameter: why} of every parameter that does not fit the model ({} if all do)."""
     problems = frame_problems(model, config)
     for parameter in ('contact_frames', 'task_frames'):
         try:
@@ -38,8 +45,7 @@ def check_fits(model: RobotModel, config: Config) -> None:
         parameter = ('contact_force_off' if config.contact_force_off else 'contact_force_on'
                      if config.contact_force_on else 'contact_detection')
         problems.setdefault(parameter, str(error))
-    if problems:
-        raise DoesNotFit(problems)
+    return problems
 
 
 def frame_problems(model: RobotModel, config: Config) -> dict:

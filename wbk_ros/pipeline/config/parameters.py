@@ -5,7 +5,8 @@
 from array import array
 from dataclasses import dataclass
 import enum
-from typing import Any, Mapping
+import math
+from typing import Any, Mapping, NamedTuple, Optional
 
 from wbk_ros.core import (
     ConfigError,
@@ -13,7 +14,6 @@ from wbk_ros.core import (
     ContactModel,
     parse_contact_detection,
     parse_contact_model,
-    parse_reference_frame,
 )
 from wbk_ros.pipeline.encode.topic_names import topic_token
 
@@ -43,6 +43,32 @@ class Rebuilds(enum.Flag):
     """The node's wrench subscriptions."""
 
 
+class Quantity(NamedTuple):
+    """What a double parameter measures: its name and unit in refusals, its largest value."""
+
+    name: str
+    unit: str
+    maximum: float = math.inf
+
+    def refusal(self, parameter: str, value: float) -> Optional[str]:
+        """Return why `value` cannot be used as this quantity, or None."""
+        if math.isfinite(value) and 0.0 <= value <= self.maximum:
+            return None
+        if math.isfinite(self.maximum):
+            return (f'parameter "{parameter}" must be a {self.name} {self.unit} from 0 to '
+                    f'{self.maximum:g}, got {value:g}')
+        return (f'parameter "{parameter}" must be a finite {self.name} {self.unit} >= 0, '
+                f'got {value:g}')
+
+
+MAX_RATE = 1000.0
+"""The highest rate [Hz] a rate parameter takes: an rclpy timer's or a throttle's, at most that
+of the joint states it follows."""
+DURATION, SPEED, FORCE = Quantity('duration', '[s]'), Quantity('speed', '[m/s]'), Quantity(
+    'force', '[N]')
+RATE = Quantity('rate', '[Hz]', MAX_RATE)
+
+
 @dataclass(frozen=True)
 class ParameterSpec:
     """One parameter: its type, default, description, and what a change of it touches."""
@@ -55,7 +81,12 @@ class ParameterSpec:
     rebuilds: Rebuilds = Rebuilds.NOTHING
     fits_model: bool = False
     """Checked against the model: the frames it names, or the mass its thresholds need."""
-    non_negative: bool = False
+    quantity: Optional[Quantity] = None
+    """What a double measures: it must be finite, >= 0 and within its maximum."""
+    choices: tuple = ()
+    """An enum's values in their documented spelling; any case is taken and stored so."""
+    frame_id: bool = False
+    """A frame id as tf2 takes it: no leading "/", no white space."""
 
 
 SPECS = (
@@ -68,27 +99,27 @@ SPECS = (
                   'free-flyer root fed by odom; false = fixed base', read_only=True),
     ParameterSpec('base_frame', Kind.STRING, '',
                   'odometry child frame, fixed to the root; "" = URDF root',
-                  rebuilds=Rebuilds.BASE, fits_model=True),
+                  rebuilds=Rebuilds.BASE, fits_model=True, frame_id=True),
     ParameterSpec('world_frame', Kind.STRING, '',
-                  'frame of the outputs; "" = odom header.frame_id, else odom'),
+                  'frame of the outputs; "" = odom header.frame_id, else odom', frame_id=True),
     ParameterSpec('links', Kind.STRING_LIST, (), 'links published; [] = all links',
                   rebuilds=Rebuilds.OUTPUTS, fits_model=True),
     ParameterSpec('contact_frames', Kind.STRING_LIST, (), 'frames in rigid contact',
                   rebuilds=Rebuilds.OUTPUTS | Rebuilds.WRENCH_INPUTS, fits_model=True),
     ParameterSpec('contact_model', Kind.STRING, 'point',
                   '"point" (3 rows per contact) or "surface" (6 rows)',
-                  rebuilds=Rebuilds.OUTPUTS),
+                  rebuilds=Rebuilds.OUTPUTS, choices=('point', 'surface')),
     ParameterSpec('reference_frame', Kind.STRING, 'LOCAL_WORLD_ALIGNED',
                   'residual and Jacobian frame: LOCAL_WORLD_ALIGNED, LOCAL or WORLD',
-                  rebuilds=Rebuilds.OUTPUTS),
+                  rebuilds=Rebuilds.OUTPUTS, choices=('LOCAL_WORLD_ALIGNED', 'LOCAL', 'WORLD')),
     ParameterSpec('publish_rate', Kind.DOUBLE, 0.0, 'output rate [Hz]; 0 = on each joint state',
-                  rebuilds=Rebuilds.RATE_TIMER, non_negative=True),
+                  rebuilds=Rebuilds.RATE_TIMER, quantity=RATE),
     ParameterSpec('odom_timeout', Kind.DOUBLE, 0.1,
                   '|odometry age| [s] vs the joint state above which inputs warn',
-                  rebuilds=Rebuilds.OUTPUTS, non_negative=True),
+                  rebuilds=Rebuilds.OUTPUTS, quantity=DURATION),
     ParameterSpec('slip_threshold', Kind.DOUBLE, 0.05,
                   'contact velocity norm [m/s] above which contacts warn',
-                  rebuilds=Rebuilds.OUTPUTS, non_negative=True),
+                  rebuilds=Rebuilds.OUTPUTS, quantity=SPEED),
     ParameterSpec('publish_jacobians', Kind.BOOL, False,
                   'also publish the stacked contact Jacobian',
                   rebuilds=Rebuilds.OUTPUTS),
@@ -97,15 +128,15 @@ SPECS = (
     ParameterSpec('contact_detection', Kind.STRING, 'fixed',
                   'stance of each contact: "fixed" (always), "wrench" or "effort"',
                   rebuilds=Rebuilds.OUTPUTS | Rebuilds.WRENCH_INPUTS,
-                  fits_model=True),
+                  fits_model=True, choices=('fixed', 'wrench', 'effort')),
     ParameterSpec('contact_force_on', Kind.DOUBLE, 0.0,
                   'normal force [N] above which a contact is in contact; 0 = m g / (2 n)',
                   rebuilds=Rebuilds.OUTPUTS, fits_model=True,
-                  non_negative=True),
+                  quantity=FORCE),
     ParameterSpec('contact_force_off', Kind.DOUBLE, 0.0,
                   'normal force [N] below which a contact leaves contact; 0 = m g / (4 n)',
                   rebuilds=Rebuilds.OUTPUTS, fits_model=True,
-                  non_negative=True),
+                  quantity=FORCE),
     ParameterSpec('publish_leg_odometry', Kind.BOOL, False,
                   'publish the base twist that brings the stance contacts to rest',
                   rebuilds=Rebuilds.OUTPUTS),
@@ -119,7 +150,7 @@ SPECS = (
                   'also publish the centroidal angular momentum (and its matrix)',
                   rebuilds=Rebuilds.OUTPUTS),
     ParameterSpec('markers_rate', Kind.DOUBLE, 30.0, 'RViz markers rate [Hz]; 0 = off',
-                  rebuilds=Rebuilds.OUTPUTS, non_negative=True),
+                  rebuilds=Rebuilds.OUTPUTS, quantity=RATE),
 )
 SPEC = {spec.name: spec for spec in SPECS}
 
@@ -181,8 +212,9 @@ def coerce(name: str, value: Any) -> Any:
     kind = spec.kind
     if kind is Kind.DOUBLE and isinstance(value, (int, float)) and not isinstance(value, bool):
         return float(value)
-    if kind is Kind.STRING and isinstance(value, str) or kind is Kind.BOOL and isinstance(
-            value, bool):
+    if kind is Kind.STRING and isinstance(value, str):
+        return _spelled(spec, value)
+    if kind is Kind.BOOL and isinstance(value, bool):
         return value
     if kind is Kind.STRING_LIST and isinstance(value, (list, tuple, array)):
         if all(isinstance(item, str) for item in value):
@@ -194,18 +226,8 @@ def config_from_values(values: Mapping[str, Any]) -> Config:
     """Validate parameter values (defaults for those not given) into a Config."""
     merged = {spec.name: spec.default for spec in SPECS}
     merged.update({name: coerce(name, value) for name, value in values.items()})
-    for name in (spec.name for spec in SPECS if spec.non_negative):
-        if not merged[name] >= 0.0:
-            raise ConfigError(f'parameter "{name}" must be >= 0, got {merged[name]}')
-    for name, parse in (('contact_model', parse_contact_model),
-                        ('reference_frame', parse_reference_frame),
-                        ('contact_detection', parse_contact_detection)):
-        try:
-            parse(merged[name])
-        except ConfigError as error:
-            raise ConfigError(f'parameter "{name}": {error}') from None
-    for name in ('contact_frames', 'task_frames'):
-        _check_unique(name, merged[name])
+    for spec in SPECS:
+        check_value(spec, merged[spec.name])
     on, off = merged['contact_force_on'], merged['contact_force_off']
     if on and off and off >= on:
         raise ConfigError(f'parameter "contact_force_off" ({off:g} N) must be below '
@@ -223,11 +245,35 @@ def config_values(config: Config) -> dict:
     return values
 
 
-def _check_unique(parameter: str, frames: tuple) -> None:
-    """Refuse a frame named twice."""
-    for i, frame in enumerate(frames):
-        if frame in frames[:i]:
-            raise ConfigError(f'parameter "{parameter}" names "{frame}" twice')
+def check_value(spec: ParameterSpec, value: Any) -> None:
+    """Raise ConfigError where a value of the right type cannot be used as its spec says."""
+    name = spec.name
+    if spec.quantity is not None:
+        refusal = spec.quantity.refusal(name, value)
+        if refusal:
+            raise ConfigError(refusal)
+    if spec.choices and value not in spec.choices:
+        raise ConfigError(f'parameter "{name}": "{value}" is not one of '
+                          f'{", ".join(spec.choices)}')
+    if spec.frame_id and value:
+        if value.startswith('/'):
+            raise ConfigError(f'parameter "{name}": a frame id does not start with "/" (tf2 '
+                              f'refuses "{value}")')
+        if any(character.isspace() for character in value):
+            raise ConfigError(f'parameter "{name}": a frame id holds no white space (tf2 '
+                              f'refuses "{value}")')
+    if spec.kind is Kind.STRING_LIST:
+        for i, item in enumerate(value):
+            if item in value[:i]:
+                raise ConfigError(f'parameter "{name}" names "{item}" twice')
+
+
+def _spelled(spec: ParameterSpec, value: str) -> str:
+    """Return an enum's value in its documented spelling where it matches in any case."""
+    for choice in spec.choices:
+        if value.lower() == choice.lower():
+            return choice
+    return value
 
 
 def check_tokens(parameter: str, frames: tuple) -> None:

@@ -27,7 +27,8 @@ class Estimator:
         """
         Set up for `config`, keeping some of `previous`, the configuration before.
 
-        Its stance and slip count stay where the model, contact frames and detection do.
+        Its stance and slip count stay where the contact frames and detection do (on another
+        model, the stance states are carried over).
         """
         self.kinematics = WholeBodyKinematics(
             model, config.links or None, config.contact_frames, config.contact_model,
@@ -35,7 +36,8 @@ class Estimator:
             config.publish_drift or config.publish_momentum)
         self.stance = stance_source(model, config, previous and previous.stance)
         self.contacts = ContactTracker(model, config, self.stance)
-        if previous is not None and previous.stance is self.stance:
+        if (previous is not None and type(previous.stance) is type(self.stance)
+                and previous.stance.frames == self.stance.frames):
             self.contacts.slips = previous.contacts.slips
         self.legs_without_base = (self.contacts.with_leg_odometry
                                   and not self.stance.measures_forces)

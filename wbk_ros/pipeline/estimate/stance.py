@@ -90,6 +90,10 @@ class StanceSource:
     def retune(self, config: Config) -> None:
         """Take new thresholds and timeouts, keeping each contact's state."""
 
+    def take_states(self, previous: 'StanceSource') -> None:
+        """Keep the states `previous` (the same strategy on the same frames) held."""
+        self.states[:] = previous.states
+
 
 class FixedStance(StanceSource):
     """Every contact frame is in contact, always."""
@@ -129,6 +133,11 @@ class ForceStance(StanceSource):
     def forget(self) -> None:
         """Every contact is unknown until a new force comes, with no state to resume."""
         self.trigger.forget()
+
+    def take_states(self, previous: 'StanceSource') -> None:
+        """Keep each contact's state and the state it resumes."""
+        super().take_states(previous)
+        self.trigger.last_known = list(previous.trigger.last_known)
 
     def retune(self, config: Config) -> None:
         """Apply the thresholds to the next force; each contact keeps its state."""
@@ -290,13 +299,17 @@ def stance_source(model: RobotModel, config: Config,
     Return the strategy `contact_detection` names, for the configured contact frames.
 
     `previous`, the source of the configuration before, is kept (retuned) where the model, the
-    contact frames and the detection are the same: a threshold change keeps every state.
+    contact frames and the detection are the same: a threshold change keeps every state. For
+    another model of the same contact frames and detection (a changed description), the new
+    source starts from the states `previous` held.
     """
     strategy = STRATEGIES.get(config.contact_detection, FixedStance)
-    if (previous is not None and type(previous) is strategy and previous.model is model
-            and previous.frames == tuple(config.contact_frames)):
+    same = (previous is not None and type(previous) is strategy
+            and previous.frames == tuple(config.contact_frames))
+    if same and previous.model is model:
         previous.retune(config)
         return previous
-    if strategy is FixedStance:
-        return FixedStance(model, config)
-    return strategy(model, config)
+    source = FixedStance(model, config) if strategy is FixedStance else strategy(model, config)
+    if same:
+        source.take_states(previous)
+    return source

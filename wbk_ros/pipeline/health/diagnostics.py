@@ -22,6 +22,8 @@ OK, WARN, ERROR, STALE = (DiagnosticStatus.OK, DiagnosticStatus.WARN, Diagnostic
                           DiagnosticStatus.STALE)
 RATE_SHORTFALL = 0.95
 """Inputs WARN when the joint-state rate taken is below this share of the rate sent."""
+SILENT_PERIODS = 2.0
+"""Joint states have stopped when none came for this many report periods (and odom_timeout)."""
 
 
 @dataclass(frozen=True)
@@ -50,23 +52,43 @@ def take_snapshot(processor: InputProcessor, period_s: float,
     now_ns = time.monotonic_ns() if now_ns is None else now_ns
     snapshot = processor.snapshot()
     model = snapshot.model
-    stale = _no_update(snapshot, now_ns)
+    stale = _no_update(snapshot, period_s, now_ns)
     return HealthSnapshot(_model(snapshot), _inputs(snapshot, period_s, now_ns),
                           stale or _contacts(snapshot), stale or _compute(snapshot),
                           model.name if model else '')
 
 
-def _no_update(snapshot: ProcessorSnapshot, now_ns: int) -> Optional[Status]:
-    """
-    Return the STALE status of what depends on updates, when none ran for odom_timeout.
+def _silent_s(snapshot: ProcessorSnapshot, period_s: float, now_ns: int) -> Optional[float]:
+    """Return for how long joint states have stopped [s]; None while they come."""
+    meter = snapshot.health.joint_states
+    silent = meter.age_s(now_ns)
+    if meter.total and silent > max(SILENT_PERIODS * period_s, snapshot.config.odom_timeout):
+        return silent
+    return None
 
-    Only while joint states keep coming: before the first one nothing is stale, and silence
-    is the inputs' WARN.
+
+def _no_update(snapshot: ProcessorSnapshot, period_s: float, now_ns: int) -> Optional[Status]:
+    """
+    Return the STALE status of what depends on updates, with its cause first.
+
+    Stale: joint states stopped (SILENT_PERIODS); updates on a base further than odom_timeout from
+    the joint state; joint states that keep coming and give no update. Before the first joint
+    state nothing is stale.
     """
     health, config = snapshot.health, snapshot.config
     last, received = snapshot.last_update_ns, health.joint_states.last_receipt_ns
     if snapshot.model_problem or not health.joint_states.total:
         return None
+    silent = _silent_s(snapshot, period_s, now_ns)
+    if silent is not None:
+        return Status(STALE, f'no joint states for {silent:.3f} s', {})
+    pairing = snapshot.odometry_age_s
+    if config.floating_base and pairing is not None and abs(pairing) > config.odom_timeout:
+        cause = snapshot.odometry_refused or (
+            f'no odometry for {health.odometry.age_s(now_ns):.3f} s')
+        side = 'older' if pairing > 0 else 'newer'
+        return Status(STALE, f'{cause}: the base is {abs(pairing):.3f} s {side} than the '
+                             'joint state', {})
     if last is not None and (received <= last or now_ns - last <= config.odom_timeout * 1e9):
         return None
     since = 'yet' if last is None else f'for {(now_ns - last) * 1e-9:.3f} s'
@@ -131,7 +153,12 @@ def _inputs(snapshot: ProcessorSnapshot, period_s: float, now_ns: int) -> Status
     pairing = snapshot.odometry_age_s
     if pairing is not None:
         values['odom age vs joint state [s]'] = f'{pairing:.3f}'
+    silent = _silent_s(snapshot, period_s, now_ns)
+    if silent is not None:
+        return Status(WARN, f'no joint states for {silent:.3f} s', values)
     refused = snapshot.joint_states_refused
+    if snapshot.odometry_refused and not refused:
+        return Status(WARN, snapshot.odometry_refused, values)
     if refused:
         count = health.rejected[refused]
         return Status(WARN, f'joint states refused: {refused} ({count} since start)', values)

@@ -60,6 +60,8 @@ class ProcessorSnapshot:
     """Joint-state stamp minus the paired odometry stamp [s]; None when not paired."""
     joint_states_refused: Optional[str]
     """The reason of the last joint state refused, where no update came after it."""
+    odometry_refused: Optional[str]
+    """Why the last odometry was refused, where none was taken after it."""
     last_update_ns: Optional[int]
     """Receipt time of the last update's joint state (steady clock; log time in wbk_bag)."""
     contacts: Optional[ContactsSnapshot]
@@ -73,7 +75,8 @@ def snapshot_of(processor) -> ProcessorSnapshot:
         processor.model, processor.model_problem, processor.config, processor.health,
         processor.compute, len(estimator.kinematics.link_names) if estimator else 0,
         _awaiting(processor), state.joints_without_velocity if state is not None else (),
-        processor.odometry_age_s(), _refusing(processor), processor.last_update_ns,
+        processor.odometry_age_s(), _refusing(processor), processor.odometry_refusal,
+        processor.last_update_ns,
         _contacts_snapshot(processor))
 
 

@@ -13,36 +13,32 @@ from typing import Callable, Optional
 
 from wbk_ros.core import (
     FrameError,
-    ModelError,
     NoKnownJointsError,
     RobotModel,
     RobotState,
     StateError,
 )
-from wbk_ros.pipeline.config.fits import check_fits, DoesNotFit
-from wbk_ros.pipeline.config.model_source import description_model
-from wbk_ros.pipeline.config.parameters import Config, Rebuilds, rebuilt_by
+from wbk_ros.pipeline.config.parameters import Config
 from wbk_ros.pipeline.encode.encoder import OutputEncoder
 from wbk_ros.pipeline.encode.outputs import Sink
 from wbk_ros.pipeline.estimate.estimator import Estimator
 from wbk_ros.pipeline.estimate.result import UpdateResult
-from wbk_ros.pipeline.estimate.stance import WrenchStance
 from wbk_ros.pipeline.health.counters import DurationStats, InputHealth
 from wbk_ros.pipeline.health.snapshot import ProcessorSnapshot, snapshot_of
 from wbk_ros.pipeline.ingest.events import ProcessorListener
 from wbk_ros.pipeline.ingest.logs import guarded, Log, LOG_THROTTLE
+from wbk_ros.pipeline.ingest.model_life import ModelLife
 from wbk_ros.pipeline.ingest.repeats import Repeats
 from wbk_ros.pipeline.ingest.streams import JointStreams, Verdict
 from wbk_ros.wire.inputs import JointStateReader, OdometryReader
 
 
-class InputProcessor:
+class InputProcessor(ModelLife):
     """
-    Holds model, state, estimator and encoder, each with what invalidates it.
+    Takes the inputs into the held state and publishes its updates.
 
-    The model lives until a new description; the state (joint values, base) with the model, its
-    base until `base_frame` changes; estimator and encoder until a kinematics parameter changes.
-    The world frame is derived on use, so it follows its parameter at once.
+    The model, state, estimator and encoder, and what ends each, are ModelLife's. The world
+    frame is derived on use, so it follows its parameter at once.
 
     Data flows one way: bytes in, the held state, its kinematics (the link poses sent at once),
     `Estimator.judge` -> an UpdateResult, which the encoder copies into the other messages and
@@ -87,6 +83,8 @@ class InputProcessor:
         """Receipt time (steady clock, or log time) of the joint state of the last update."""
         self.last_joint_refusal: Optional[tuple] = None
         """(reason, receipt time) of the last joint state refused."""
+        self.odometry_refusal: Optional[str] = None
+        """Why the last odometry was refused, where none was taken since."""
         self.pending: Optional[tuple] = None
         """Stamp (sec, nanosec) of the joint state the next rate tick publishes."""
         self.repeats = Repeats()
@@ -111,87 +109,6 @@ class InputProcessor:
             return False
         return state.base_known
 
-    def use_model(self, model: RobotModel) -> None:
-        """Take a new model: new state and outputs; DoesNotFit if the parameters do not fit."""
-        if self.encoder is not None:
-            self.encoder.retire()
-        self.model, self.state, self.estimator, self.encoder = model, None, None, None
-        self._take_wrench = None
-        self.last_joint_stamp_ns = self.odom_stamp_ns = None
-        self.pending = None
-        self.streams.forget()
-        self.repeats.forget()
-        try:
-            check_fits(model, self.config)
-        except DoesNotFit as error:
-            self.model_problem = str(error)
-            raise
-        self.state = RobotState(model, self.config.base_frame or None)
-        if not model.mass > 0:
-            self.log.warning(f'model "{model.name}" has no mass (no <inertial> in its URDF): '
-                             'the CoM is not published')
-        self._build_outputs()
-        self.log.info(f'model "{model.name}": nq={model.nq} nv={model.nv} '
-                      f'{len(self.estimator.kinematics.link_names)} links, '
-                      f'contacts {list(self.config.contact_frames)}')
-        for listener in self.listeners:
-            listener.on_model(model)
-
-    def reconfigure(self, config: Config, changed: set) -> None:
-        """Apply new parameters, rebuilding only what the changed ones invalidate."""
-        self.config = config
-        if self.model is None:
-            return
-        if self.state is None:
-            try:
-                self.use_model(self.model)
-            except DoesNotFit as error:
-                self.log.error(f'model "{self.model.name}" does not fit the parameters: {error}')
-            return
-        rebuilds = rebuilt_by(changed)
-        if Rebuilds.BASE in rebuilds:
-            self.state.rebase(config.base_frame or None)
-            self.odom_stamp_ns = None
-            self.repeats.forget_base()
-        if Rebuilds.OUTPUTS in rebuilds:
-            self._build_outputs()
-
-    def _build_outputs(self) -> None:
-        config, old = self.config, self.encoder
-        self.estimator = estimator = Estimator(self.model, config, self.estimator)
-        self.encoder = OutputEncoder(estimator, self.sink, config)
-        stance = estimator.stance
-        if stance.reads_efforts != self.joint_reader.with_efforts:
-            self.joint_reader = JointStateReader(with_efforts=stance.reads_efforts)
-            self.repeats.forget_joints()
-        if estimator.contacts.with_leg_odometry != self.odometry_reader.with_twist_covariance:
-            self.odometry_reader = OdometryReader(estimator.contacts.with_leg_odometry)
-            self.repeats.forget_base()
-        self._take_wrench = stance.take_wrench if isinstance(stance, WrenchStance) else None
-        if old is not None:
-            old.retire(keep=self.encoder.own_outputs)
-        self.last_result = None
-        self.model_problem = ''
-
-    @guarded
-    def on_description(self, xml: str) -> None:
-        """Build the model of a robot_description message; a bad one keeps the old model."""
-        try:
-            model = description_model(xml, self.config)
-        except ModelError as error:
-            self.refuse_description(str(error))
-            return
-        try:
-            self.use_model(model)
-        except DoesNotFit as error:
-            self.log.error(f'model "{model.name}" does not fit the parameters: {error}')
-
-    def refuse_description(self, reason: str) -> None:
-        """Count and log a refused description."""
-        self.health.events['description_rejected'] += 1
-        kept = f'; keeping model "{self.model.name}"' if self.model else ''
-        self.log.error(f'robot_description refused: {reason}{kept}')
-
     @guarded
     def on_odometry(self, data: bytes, receipt_ns: Optional[int] = None) -> None:
         """Take a serialized nav_msgs/Odometry received at `receipt_ns` (steady clock; now)."""
@@ -209,12 +126,13 @@ class InputProcessor:
         try:
             msg = self.odometry_reader.read(data)
             if msg.child_frame_id != state.base_frame:
-                self._reject('wrong_child_frame', f'odometry child_frame_id '
-                             f'"{msg.child_frame_id}" is not the base frame "{state.base_frame}"')
+                self._refuse_odometry('wrong_child_frame', f'child_frame_id '
+                                      f'"{msg.child_frame_id}", expected base_frame '
+                                      f'"{state.base_frame}"')
                 return
             state.set_base_values(msg.values, msg.twist_covariance)
         except StateError as error:
-            self._reject(error.reason, f'odometry refused: {error}')
+            self._refuse_odometry(error.reason, str(error))
             return
         stamp_ns = msg.sec * 1_000_000_000 + msg.nanosec
         if stamp_ns == 0:
@@ -224,9 +142,13 @@ class InputProcessor:
         self.repeats.offer_base(state, self.odometry_reader)
         self._took_base(stamp_ns)
 
+    def _refuse_odometry(self, reason: str, cause: str) -> None:
+        self.odometry_refusal = f'odometry refused: {cause}'
+        self._reject(reason, self.odometry_refusal)
+
     def _took_base(self, stamp_ns: int) -> None:
         """Pair the base odometry taken with the next joint states; tell the listeners."""
-        self.odom_stamp_ns = stamp_ns
+        self.odom_stamp_ns, self.odometry_refusal = stamp_ns, None
         for listener in self.listeners:
             listener.on_base(stamp_ns)
 
