@@ -21,7 +21,7 @@ demo: $(STAMP)
 	$(VENV)/bin/wbk_demo --with-node $(DEMO_ARGS)
 
 test: $(STAMP)
-	$(PY) -m pytest -q test
+	$(PY) -m pytest -q -n 2 test
 
 bench: $(STAMP)
 	$(PY) bench/run_bench.py

@@ -3,12 +3,30 @@
 """Shared fixtures: loopback-only DDS on a domain of this run's own, and the real robots."""
 
 import os
+import zlib
 
 import pytest
 from support.robots import robot_urdf, SOLO12, TALOS
 
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-os.environ['ROS_DOMAIN_ID'] = str(os.getpid() % 90 + 5)
+
+
+def own_domain() -> int:
+    """
+    Return a DDS domain of this run's own, and under pytest-xdist of this worker's own.
+
+    Workers of one run (`gw0`, `gw1`, ...) take neighbouring domains, so their nodes, all named
+    `wbk` on the same topics, never meet.
+    """
+    worker = os.environ.get('PYTEST_XDIST_WORKER')
+    if worker is None:
+        return os.getpid() % 90 + 5
+    workers = int(os.environ.get('PYTEST_XDIST_WORKER_COUNT', '1'))
+    run = zlib.crc32(os.environ.get('PYTEST_XDIST_TESTRUNUID', '').encode())
+    return 5 + run % (90 // workers) * workers + int(worker[2:]) % workers
+
+
+os.environ['ROS_DOMAIN_ID'] = str(own_domain())
 
 
 def pytest_configure(config):

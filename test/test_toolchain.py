@@ -36,7 +36,7 @@ BAG_KEYS = {'python3-rosbags-pip': 'rosbags', 'python3-mcap-pip': 'mcap',
 OPTIONAL_KEYS = {'python3-ray-pip': ('ray', '$WBK_BAG_RAY == 1')}
 """Optional rosdep keys: the module each installs, and the condition that asks for it."""
 SYSTEM_KEYS = ['pinocchio', 'python3-numpy', 'python3-yaml', 'python3-pytest',
-               'python3-hypothesis', 'ament_flake8', 'ament_pep257']
+               'python3-hypothesis', 'python3-pytest-xdist', 'ament_flake8', 'ament_pep257']
 
 pytestmark = pytest.mark.skipif(os.environ.get(NESTED) == '1',
                                 reason='already inside colcon test')
