@@ -301,3 +301,28 @@ def test_slips_count_only_in_stance(solo12):
     contacts = take_snapshot(p, 1.0, now_ns=0).contacts
     assert contacts.level == WARN and contacts.message.endswith(': FL_FOOT')
     assert contacts.values['slips since start'] == 1
+
+
+def test_a_changed_description_keeps_a_stance_held_between_the_thresholds():
+    p, sink = processor(DEMO, contact_frames=list(SOLES), contact_detection='wrench',
+                        contact_force_on=100.0, contact_force_off=20.0)
+    q, v = DEMO.neutral(), np.zeros(DEMO.nv)
+    for frame in SOLES:
+        p.on_wrench(frame, wrench(frame, (0, 0, 300.0), 1.0))
+    feed(p, DEMO, q, v, 1.0)
+    assert states(sink) == [IN_CONTACT, IN_CONTACT]
+    for frame in SOLES:
+        p.on_wrench(frame, wrench(frame, (0, 0, 60.0), 1.01))
+    feed(p, DEMO, q, v, 1.01)
+    assert states(sink) == [IN_CONTACT, IN_CONTACT], 'held between the thresholds'
+    xml = DEMO_URDF.read_text()
+    p.on_description(xml.replace('name="wbk_demo_humanoid"', 'name="changed"', 1))
+    assert p.model.name == 'changed'
+    published = len(sink.payloads('~/contact_states'))
+    for frame in SOLES:
+        p.on_wrench(frame, wrench(frame, (0, 0, 60.0), 1.02))
+    p.on_joint_state(serialize_message(JointState(name=['head_yaw'], position=[0.0],
+                                                  velocity=[0.0], header=odometry(
+                                                      q[:7], v[:6], 'base_link', 1.02).header)))
+    assert len(sink.payloads('~/contact_states')) == published + 1, 'published at once'
+    assert states(sink) == [IN_CONTACT, IN_CONTACT], 'the stance survives the new description'
