@@ -12,7 +12,7 @@ from wbk_ros.bag.report import fleet
 
 def run_local(tasks: list, jobs: int) -> Iterator[tuple]:
     """Yield (task, row) as each bag finishes, `jobs` bags at once in processes of their own."""
-    if jobs == 1 or len(tasks) == 1:
+    if jobs == 1 or len(tasks) <= 1:
         for task in tasks:
             yield task, run_bag(task)
         return

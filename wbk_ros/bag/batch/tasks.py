@@ -58,6 +58,8 @@ def find_bags(inputs: list, output: Path) -> list:
     for path in inputs:
         if not path.exists():
             raise BatchRefused(f'{path} does not exist')
+        if path.resolve() == output.resolve() or output.resolve() in path.resolve().parents:
+            raise BatchRefused(f'OUTDIR {output} is, or lies inside, the input {path}')
         _collect(path, output.resolve(), found)
     names: dict = {}
     for name, path in found:
@@ -90,7 +92,7 @@ def tasks_of(options: RunSettings) -> list:
     bags = find_bags(options.inputs, output)
     for _, path in bags:
         if overlaps(output.resolve(), path.resolve()):
-            raise BatchRefused(f'OUTDIR {output} lies inside the input bag {path}')
+            raise BatchRefused(f'OUTDIR {output} is, or lies inside, the input {path}')
     if output.exists() and not output.is_dir():
         raise BatchRefused(f'OUTDIR {output} is a file')
     if (output.exists() and any(output.iterdir()) and not options.resume

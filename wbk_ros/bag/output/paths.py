@@ -4,9 +4,9 @@
 Where wbk_bag writes, checked before anything is read or touched.
 
 The output bag is written under a temporary name beside OUTPUT and renamed when the run ends
-(done or damaged), so OUTPUT is either absent or a whole bag; `--overwrite` removes only a
-previous output bag (or an empty folder), and nothing that is, contains or lies inside the
-input.
+(done or damaged), so OUTPUT is either absent or a whole bag. `--overwrite` removes only a bag
+wbk_bag wrote (its metadata.yaml's custom_data holds OUTPUT_MARK) or an empty folder. No output
+(the bag, the CSV, the report) may be, contain or lie inside the input, a link to it included.
 """
 
 import os
@@ -14,6 +14,12 @@ from pathlib import Path
 import shutil
 import tempfile
 from typing import Optional
+
+import yaml
+
+OUTPUT_MARK = 'wbk_bag'
+"""The custom_data key of a bag wbk_bag wrote; its value names the tool."""
+OUTPUT_MARK_VALUE = 'wbk_ros whole-body kinematics'
 
 
 class PathRefused(Exception):
@@ -26,11 +32,20 @@ class OutputPaths:
     def __init__(self, input_path: Path, output: Path, csv: Optional[Path],
                  report: Optional[Path], overwrite: bool):
         self.output, self.overwrite = output, overwrite
-        self._check_output(input_path.resolve(), output.resolve())
-        files = [path for path in (csv, report) if path is not None]
-        if len(files) == 2 and files[0].resolve() == files[1].resolve():
-            raise PathRefused(f'--csv and --report name the same file {files[0]}')
-        for path in files:
+        source = input_path.resolve()
+        self._check_output(source, output.resolve())
+        files = [(flag, path) for flag, path in (('--csv', csv), ('--report', report))
+                 if path is not None]
+        if len(files) == 2 and files[0][1].resolve() == files[1][1].resolve():
+            raise PathRefused(f'--csv and --report name the same file {files[0][1]}')
+        for flag, path in files:
+            if overlaps(path.resolve(), source):
+                raise PathRefused(f'{flag} {path} is, or lies inside, the input {input_path}')
+            if flag == '--report' and path.suffix.lower() != '.png':
+                raise PathRefused(f'--report {path} must end in .png')
+            if overlaps(path.resolve(), output.resolve()):
+                raise PathRefused(f'{flag} {path} is, or lies inside, the output {output}: '
+                                  'name a file beside it')
             self._check_file(path)
         self._staging_dir: Optional[Path] = None
 
@@ -41,9 +56,12 @@ class OutputPaths:
         if target.exists() or target.is_symlink():
             if not self.overwrite:
                 raise PathRefused(f'output {self.output} exists; pass --overwrite to replace it')
-            if not replaceable(target):
+            if not (target / 'metadata.yaml').is_file() and not replaceable(target):
                 raise PathRefused(f'output {self.output} exists and is not a bag (no '
                                   'metadata.yaml): not removing it')
+            if not replaceable(target):
+                raise PathRefused(f'output {self.output} is a bag wbk_bag did not write: not '
+                                  'removing it')
         _check_writable_folder(target.parent, self.output)
 
     def _check_file(self, path: Path) -> None:
@@ -81,10 +99,20 @@ def overlaps(first: Path, second: Path) -> bool:
 
 
 def replaceable(path: Path) -> bool:
-    """Tell whether `path` may be removed: a rosbag2 folder (metadata.yaml), or empty."""
+    """Tell whether `path` may be removed: a bag wbk_bag wrote, or an empty folder."""
     if not path.is_dir() or path.is_symlink():
         return False
-    return (path / 'metadata.yaml').is_file() or not any(path.iterdir())
+    return written_by_wbk_bag(path) or not any(path.iterdir())
+
+
+def written_by_wbk_bag(path: Path) -> bool:
+    """Tell whether the rosbag2 folder `path` carries wbk_bag's mark in its metadata.yaml."""
+    try:
+        information = yaml.safe_load((path / 'metadata.yaml').read_text())[
+            'rosbag2_bagfile_information']
+        return (information.get('custom_data') or {}).get(OUTPUT_MARK) == OUTPUT_MARK_VALUE
+    except (OSError, yaml.YAMLError, KeyError, TypeError, AttributeError):
+        return False
 
 
 def _check_writable_folder(folder: Path, asked: Path) -> None:

@@ -21,6 +21,7 @@ import struct
 from rosbags.typesys import TypesysError
 
 from wbk_ros.bag.output.mcap_storage import BagWriter
+from wbk_ros.bag.output.paths import OUTPUT_MARK, OUTPUT_MARK_VALUE
 from wbk_ros.bag.output.sink import TYPESTORE, UNKNOWN_HASH
 
 
@@ -44,8 +45,7 @@ class LocalWriter:
     """
 
     def __init__(self, path: Path, storage_plugin):
-        self._writer = BagWriter(path, version=BagWriter.VERSION_LATEST,
-                                 storage_plugin=storage_plugin)
+        self._writer = marked_writer(path, storage_plugin)
         self._writer.open()
         self.log_ns = 0
         """The log time of the message being processed (the sink's senders write at it)."""
@@ -200,7 +200,7 @@ def _serve(pipe, path: Path, storage_plugin, slabs: list) -> None:
     """
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     connections = []
-    writer = BagWriter(path, version=BagWriter.VERSION_LATEST, storage_plugin=storage_plugin)
+    writer = marked_writer(path, storage_plugin)
     try:
         writer.open()
         write = writer.write
@@ -222,6 +222,13 @@ def _serve(pipe, path: Path, storage_plugin, slabs: list) -> None:
         pipe.send(('closed', None))
     except Exception as failure:  # noqa: B902 - the parent says it in one line
         pipe.send(('error', f'{type(failure).__name__}: {failure}'))
+
+
+def marked_writer(path: Path, storage_plugin) -> BagWriter:
+    """Return a BagWriter whose metadata marks the bag as wbk_bag's (what --overwrite removes)."""
+    writer = BagWriter(path, version=BagWriter.VERSION_LATEST, storage_plugin=storage_plugin)
+    writer.set_custom_data(OUTPUT_MARK, OUTPUT_MARK_VALUE)
+    return writer
 
 
 def bag_writer(path: Path, storage_plugin, jobs: int):

@@ -1,0 +1,87 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""wbk_bag touches only what it wrote: every output path judged against the inputs first."""
+import hashlib
+from pathlib import Path
+
+import pytest
+from support.bag_files import motion, read_bag, write_bag
+from support.robots import robot_urdf, TALOS
+from test_bag import run, talos_bag
+from wbk_ros.core import RobotModel
+
+CONTACTS = ('-p', 'contact_frames:=[left_sole_link]')
+
+
+def digest(folder: Path) -> dict:
+    return {path.relative_to(folder): hashlib.sha256(path.read_bytes()).hexdigest()
+            for path in sorted(folder.rglob('*')) if path.is_file()}
+
+
+def one_line(capsys) -> str:
+    err = capsys.readouterr().err.strip()
+    assert '\n' not in err and 'Traceback' not in err, err
+    return err
+
+
+@pytest.mark.parametrize('flag', ['--csv', '--report'])
+@pytest.mark.parametrize('target', ['data file', 'metadata', 'link to a data file'])
+def test_a_file_output_naming_a_file_of_the_input_is_refused_whatever_the_flags(
+        tmp_path, capsys, flag, target):
+    bag = talos_bag(tmp_path, count=20)
+    before = digest(bag)
+    path = {'data file': next(bag.glob('*.mcap')), 'metadata': bag / 'metadata.yaml',
+            'link to a data file': tmp_path / 'link.csv'}[target]
+    if target == 'link to a data file':
+        path.symlink_to(next(bag.glob('*.mcap')))
+    assert run(bag, '-o', tmp_path / 'out', flag, path, '--overwrite', *CONTACTS) == 1
+    line = one_line(capsys)
+    assert line.startswith(f'wbk_bag: {flag} {path} is, or lies inside, the input'), line
+    assert digest(bag) == before and not (tmp_path / 'out').exists()
+
+
+def test_overwrite_refuses_a_recording_wbk_bag_did_not_write(tmp_path, capsys):
+    bag = talos_bag(tmp_path, count=20)
+    recording = write_bag(tmp_path / 'rec', motion(RobotModel.from_file(robot_urdf(TALOS)), 10),
+                          urdf=robot_urdf(TALOS).read_text())
+    before = digest(recording)
+    assert run(bag, '-o', recording, '--overwrite') == 1
+    line = one_line(capsys)
+    assert line == (f'wbk_bag: output {recording} is a bag wbk_bag did not write: not removing '
+                    'it'), line
+    assert digest(recording) == before
+    assert run(bag, '-o', tmp_path / 'mine') == 0
+    assert run(bag, '-o', tmp_path / 'mine', '--overwrite') == 0, 'its own output is replaced'
+    assert len(read_bag(tmp_path / 'mine')['/wbk/link_poses']) == 20
+
+
+def test_a_batch_whose_outdir_is_one_of_its_inputs_is_refused(tmp_path, capsys):
+    first = talos_bag(tmp_path / 'a', count=20)
+    second = talos_bag(tmp_path / 'b', count=20)
+    before = digest(first)
+    assert run(first, second, '-o', first) == 1
+    line = one_line(capsys)
+    assert line == f'wbk_bag: OUTDIR {first} is, or lies inside, the input {first}', line
+    assert digest(first) == before
+
+
+def test_resume_when_every_bag_is_done_ends_at_once(tmp_path, capsys):
+    model, urdf = RobotModel.from_file(robot_urdf(TALOS)), robot_urdf(TALOS).read_text()
+    first = write_bag(tmp_path / 'monday', motion(model, 20), urdf=urdf)
+    second = write_bag(tmp_path / 'tuesday', motion(model, 20), urdf=urdf)
+    assert run(first, second, '-o', tmp_path / 'out') == 0
+    capsys.readouterr()
+    assert run(first, second, '-o', tmp_path / 'out', '--resume') == 0
+    out = capsys.readouterr()
+    assert 'Traceback' not in out.err and out.out.count('done before') == 2, out
+
+
+def test_a_csv_that_is_the_output_and_a_report_that_is_no_png_are_refused_up_front(
+        tmp_path, capsys):
+    bag = talos_bag(tmp_path, count=20)
+    assert run(bag, '-o', tmp_path / 'out', '--csv', tmp_path / 'out', *CONTACTS) == 1
+    assert one_line(capsys) == (f'wbk_bag: --csv {tmp_path / "out"} is, or lies inside, the '
+                                f'output {tmp_path / "out"}: name a file beside it')
+    assert run(bag, '-o', tmp_path / 'out', '--report', tmp_path / 'r.mcap', *CONTACTS) == 1
+    assert one_line(capsys) == (f'wbk_bag: --report {tmp_path / "r.mcap"} must end in .png')
+    assert [path.name for path in tmp_path.iterdir()] == [bag.name]
