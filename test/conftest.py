@@ -6,7 +6,7 @@ import os
 import zlib
 
 import pytest
-from support.robots import robot_urdf, SOLO12, TALOS
+from support.robots import DEMO_URDF, robot_urdf, SOLO12, TALOS
 
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 
@@ -44,3 +44,13 @@ def talos():
 def solo12():
     from wbk_ros.core import RobotModel
     return RobotModel.from_file(robot_urdf(SOLO12))
+
+
+@pytest.fixture
+def demo():
+    """Yield a wbk node on the demo humanoid (both soles as contacts) beside a tester node."""
+    from support.harness import Harness
+    h = Harness({'urdf_path': str(DEMO_URDF), 'contact_frames': ['l_sole', 'r_sole']})
+    assert h.connected()
+    yield h
+    h.close()

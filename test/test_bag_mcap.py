@@ -6,7 +6,7 @@ from pathlib import Path
 
 from mcap.exceptions import EndOfFile, RecordLengthLimitExceeded
 from mcap.reader import make_reader
-from mcap.records import Message
+from mcap.records import Channel, Message
 from mcap.stream_reader import StreamReader
 import pytest
 from support.bag_files import motion, read_bag
@@ -165,3 +165,38 @@ def test_nothing_readable_is_damage_saying_so(tmp_path, messages, capsys, size):
     line = one_line(capsys)
     assert 'nothing could be read' in line and 'no topics' not in line, line
     assert not (tmp_path / 'out').exists()
+
+
+def joint_states_before_the_cut(path: Path) -> int:
+    """Joint states the mcap library's stream reader yields before the file ends."""
+    channels, count = {}, 0
+    with open(path, 'rb') as stream:
+        try:
+            for record in StreamReader(stream).records:
+                if isinstance(record, Channel):
+                    channels[record.id] = record.topic
+                elif isinstance(record, Message) and channels.get(
+                        record.channel_id) == '/joint_states':
+                    count += 1
+        except (EndOfFile, RecordLengthLimitExceeded, ValueError):
+            pass
+    return count
+
+
+@pytest.mark.parametrize('jobs', ['1', '2'])
+def test_a_crash_cut_mcap_keeps_every_joint_state_before_the_cut(tmp_path, messages, jobs):
+    path = write_mcap(tmp_path / 'whole.mcap', messages, URDF, chunk_size=16 << 10,
+                      compression='none')
+    assert run(path, '-o', tmp_path / 'full', '--jobs', jobs) == 0
+    full = read_bag(tmp_path / 'full')['/wbk/link_poses']
+    assert len(full) == UPDATES
+    data = path.read_bytes()
+    chunks = [(at, size) for at, opcode, size in records(data) if opcode == CHUNK]
+    at, size = chunks[-3]
+    cut = tmp_path / 'cut.mcap'
+    cut.write_bytes(data[:at + size // 2])
+    assert run(cut, '-o', tmp_path / 'partial', '--jobs', jobs) == 2
+    partial = read_bag(tmp_path / 'partial')['/wbk/link_poses']
+    expected = joint_states_before_the_cut(cut)
+    assert 0 < expected < UPDATES
+    assert len(partial) == expected and partial == full[:expected]

@@ -177,3 +177,41 @@ def test_a_bag_without_a_summary_gets_a_progress_bar_by_bytes(tmp_path, monkeypa
     assert bar.bar.total == bag.stat().st_size and bar.bar.unit == 'B'
     bar.close()
     run.abandon()
+
+
+def test_copy_all_with_tf_writes_one_tf_tree_and_says_the_input_one_is_left_out(
+        tmp_path, capsys):
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from wbk_ros.bag.output.sink import TYPESTORE
+    messages = motion(TALOS_MODEL, 100)
+    types = TYPESTORE.types
+    header = types['std_msgs/msg/Header'](types['builtin_interfaces/msg/Time'](1, 0), 'odom')
+    theirs = types['geometry_msgs/msg/TransformStamped'](
+        header, 'base_link', types['geometry_msgs/msg/Transform'](
+            types['geometry_msgs/msg/Vector3'](0.0, 0.0, 0.0),
+            types['geometry_msgs/msg/Quaternion'](0.0, 0.0, 0.0, 1.0)))
+    recorded = bytes(TYPESTORE.serialize_cdr(types['tf2_msgs/msg/TFMessage']([theirs]),
+                                             'tf2_msgs/msg/TFMessage'))
+    bag = tmp_path / 'in'
+    with Writer(bag, version=Writer.VERSION_LATEST, storage_plugin=StoragePlugin.MCAP) as writer:
+        kinds = {'/odom': 'nav_msgs/msg/Odometry', '/joint_states': 'sensor_msgs/msg/JointState',
+                 '/tf': 'tf2_msgs/msg/TFMessage'}
+        connections = {topic: writer.add_connection(topic, kind, typestore=TYPESTORE)
+                       for topic, kind in kinds.items()}
+        for n, (log_ns, topic, data) in enumerate(messages):
+            writer.write(connections[topic], log_ns, data)
+            if n % 4 == 0:
+                writer.write(connections['/tf'], log_ns, recorded)
+    assert wbk(bag, '-o', tmp_path / 'computed', '--urdf', robot_urdf(TALOS), '--quiet') == 0
+    capsys.readouterr()
+    assert wbk(bag, '-o', tmp_path / 'out', '--urdf', robot_urdf(TALOS), '--copy-all') == 0
+    err = capsys.readouterr().err
+    assert ("wbk_bag: the input's /tf and /tf_static are not copied: --tf writes the tree "
+            '(--tf 0 copies them)') in err, err
+    out = read_bag(tmp_path / 'out')
+    assert out['/tf'] == read_bag(tmp_path / 'computed')['/tf']
+    assert recorded not in [data for _, data in out['/tf']]
+    assert wbk(bag, '-o', tmp_path / 'copied', '--urdf', robot_urdf(TALOS), '--copy-all',
+               '--tf', '0', '--quiet') == 0
+    expected = [recorded] * len(range(0, len(messages), 4))
+    assert [data for _, data in read_bag(tmp_path / 'copied')['/tf']] == expected

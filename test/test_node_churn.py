@@ -36,14 +36,6 @@ def empty() -> ParameterValue:
     return ParameterValue(type=ParameterType.PARAMETER_BOOL_ARRAY)
 
 
-@pytest.fixture
-def demo():
-    h = Harness({'urdf_path': str(DEMO_URDF), 'contact_frames': ['l_sole', 'r_sole']})
-    assert h.connected()
-    yield h
-    h.close()
-
-
 def walk(h, t: float, gait=SteppingGait(DEMO), child: str = 'base_link', expect: bool = True):
     sample = gait.sample(t)
     return h.send(odometry(sample.base_pose, sample.base_twist, child, 1 + t),

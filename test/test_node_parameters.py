@@ -27,14 +27,6 @@ UPPER = [n for n in MODEL.joint_names if n not in LEGS]
 POSE = [0.0, 0.0, 0.9, 0.0, 0.0, 0.0, 1.0]
 
 
-@pytest.fixture
-def demo():
-    h = Harness({'urdf_path': str(DEMO_URDF), 'contact_frames': ['l_sole', 'r_sole']})
-    assert h.connected()
-    yield h
-    h.close()
-
-
 def call(h, service_type, name, request):
     client = h.tester.create_client(service_type, name)
     assert client.wait_for_service(timeout_sec=5)

@@ -61,7 +61,7 @@ def in_log_order(messages: Iterator[BagMessage], file_name: str) -> Iterator[Bag
     Yield a file's messages (one without summary) in log-time order within LOG_ORDER_WINDOW.
 
     File order on ties. Messages further out of order are taken as they come, counted, and said
-    once.
+    once. Where the file is damaged, what the window holds is yielded before the damage.
     """
     heap: list = []
     last, late = None, 0
@@ -74,6 +74,10 @@ def in_log_order(messages: Iterator[BagMessage], file_name: str) -> Iterator[Bag
                     late += 1
                 last = message.log_ns if last is None else max(last, message.log_ns)
                 yield message
+    except BagDamage:
+        while heap:
+            yield heapq.heappop(heap)[2]
+        raise
     finally:
         if late:
             logging.getLogger('wbk_bag').warning(

@@ -152,7 +152,7 @@ class RunTally:
         if self._first_ns is None:
             self._first_ns = log_ns
         seconds = (log_ns - self._first_ns) * 1e-9
-        norms = np.linalg.norm(residual.reshape(len(self.contact_frames), -1), axis=1)
+        norms = np.linalg.norm(residual.reshape(len(self.contact_frames), self.rows), axis=1)
         standing = np.array([state == IN_CONTACT for state in states], dtype=bool)
         self._tally(log_ns, seconds, norms.tolist(), standing.tolist())
         self.plot.add(log_ns - self._first_ns, np.concatenate(

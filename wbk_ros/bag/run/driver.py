@@ -40,6 +40,8 @@ from wbk_ros.wire.diagnostic_cdr import diagnostic_array_cdr
 STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
 DIAGNOSTICS_PERIOD_NS = 1_000_000_000
 """The node's diagnostics period, in log time."""
+TF_TOPICS = frozenset(('/tf', '/tf_static'))
+"""The transform topics --tf writes: an input's own are not copied beside them."""
 EXIT_REFUSED, EXIT_DAMAGED = 1, 2
 """Exit codes: refused before processing; the bag is damaged (output valid up to there)."""
 
@@ -60,8 +62,9 @@ class BagRun:
         self.paths = paths
         self.writer = bag_writer(paths.staging(), STORAGES[options.storage], options.jobs)
         self.sink = BagSink(self.writer, options.namespace)
-        self.processor = InputProcessor(config, self.sink, lambda: self.sink.log_ns,
-                                        ThrottledLog(logging.getLogger('wbk_bag')), timed=False)
+        self.log = ThrottledLog(logging.getLogger('wbk_bag'))
+        self.processor = InputProcessor(config, self.sink, lambda: self.sink.log_ns, self.log,
+                                        timed=False)
         self._next_tick: Optional[int] = None
         """Log time of the next publish_rate tick."""
         self.tally = (report.RunTally(config.contact_frames, config.slip_threshold,
@@ -106,6 +109,9 @@ class BagRun:
             config = config_of(values)
             notes += ('contact_detection: wrench (every contact frame has a wrench topic in the '
                       'bag)',)
+        if options.copy_all and options.tf > 0 and not TF_TOPICS.isdisjoint(available):
+            notes += ("the input's /tf and /tf_static are not copied: --tf writes the tree "
+                      '(--tf 0 copies them)',)
         topics = input_topics(options, config, available)
         model = start_model(config, topics, available)
         run = cls(options, config, bag, topics, paths, notes)
@@ -130,6 +136,8 @@ class BagRun:
         if self.options.tf > 0:
             self._copy_description(copies)
         read = set(handlers) | (set(self.bag.topics()) if self.options.copy_all else set())
+        if self.options.tf > 0:
+            read -= TF_TOPICS - set(handlers)
         events, write, at = self.events, self.sink.write, self.sink.at
         tick = self._tick_rate if self.processor.config.publish_rate > 0 else None
         progress = self._progress()
@@ -137,6 +145,7 @@ class BagRun:
             self._say_missing_wrenches()
         report_diagnostics, next_report = self._report_diagnostics, -2**63
         joint_topic = self.topics['joint_states']
+        failures = self.processor.health.events
 
         def ordered():
             return in_stamp_order(self.bag.messages(read), joint_topic)
@@ -163,6 +172,8 @@ class BagRun:
                 if events.damaged:
                     raise BagDamage(f'{message.topic} at log time {message.log_ns}',
                                     'a message that is not whole CDR of its type')
+                if failures.get('internal_error'):
+                    raise Refused(f'{self.log.last_error}; no output written')
                 if progress is not None:
                     progress.update(message)
         except BagDamage as damage:

@@ -46,6 +46,8 @@ class ThrottledLog:
     def __init__(self, logger: logging.Logger):
         self._logger = logger
         self._last: dict = {}
+        self.last_error = ''
+        """The last error logged (throttled or not)."""
 
     def info(self, message: str, **kwargs) -> None:
         self._log(logging.INFO, message, **kwargs)
@@ -54,6 +56,7 @@ class ThrottledLog:
         self._log(logging.WARNING, message, **kwargs)
 
     def error(self, message: str, **kwargs) -> None:
+        self.last_error = message
         self._log(logging.ERROR, message, **kwargs)
 
     def _log(self, level: int, message: str, throttle_duration_sec: float = 0.0) -> None:
