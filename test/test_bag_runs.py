@@ -215,3 +215,37 @@ def test_copy_all_with_tf_writes_one_tf_tree_and_says_the_input_one_is_left_out(
                '--tf', '0', '--quiet') == 0
     expected = [recorded] * len(range(0, len(messages), 4))
     assert [data for _, data in read_bag(tmp_path / 'copied')['/tf']] == expected
+
+
+def prefixed(bag, out, prefix: str):
+    """Copy a bag with its wrench topics moved from /contacts/... to PREFIX/..."""
+    from rosbags.rosbag2 import Reader, StoragePlugin, Writer
+    writer = Writer(out, version=Writer.VERSION_LATEST, storage_plugin=StoragePlugin.MCAP)
+    with Reader(bag) as reader, writer:
+        connections = {}
+        for connection in reader.connections:
+            topic = connection.topic.replace('/contacts', prefix, 1)
+            connections[connection.id] = writer.add_connection(
+                topic, connection.msgtype, msgdef=connection.msgdef.data,
+                rihs01=connection.digest)
+        for connection, log_ns, data in reader.messages():
+            writer.write(connections[connection.id], log_ns, data)
+    return out
+
+
+def test_wrench_topics_under_a_prefix_are_found_with_wrench_prefix_and_a_fallback_is_said(
+        tmp_path, capsys, walking_bag):
+    bag = prefixed(walking_bag, tmp_path / 'moved', '/ft')
+    contacts = ('-p', 'contact_frames:=[l_sole, r_sole]')
+    assert wbk(bag, '-o', tmp_path / 'fixed', *contacts) == 0
+    err = capsys.readouterr().err
+    assert ('contact_detection: fixed, though the bag has WrenchStamped topics /ft/l_sole/wrench, '
+            '/ft/r_sole/wrench (not /contacts/l_sole/wrench, /contacts/r_sole/wrench: '
+            '--wrench-prefix names where they are)') in err, err
+    assert wbk(bag, '-o', tmp_path / 'wrench', *contacts, '--wrench-prefix', '/ft') == 0
+    err = capsys.readouterr().err
+    assert 'contact_detection: wrench (every contact frame has a wrench topic in the bag)' in err
+    assert wbk(walking_bag, '-o', tmp_path / 'reference', *contacts, '--quiet') == 0
+    states = [data for _, data in read_bag(tmp_path / 'wrench')['/wbk/contact_states']]
+    assert states == [data for _, data in read_bag(tmp_path / 'reference')[
+        '/wbk/contact_states']] and len(set(states)) > 1, 'the wrenches found, stance changes'

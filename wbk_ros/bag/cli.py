@@ -61,6 +61,9 @@ def parse_args(argv: list) -> RunSettings:
     parser.add_argument('--urdf', type=Path, help='URDF file (sets urdf_path)')
     parser.add_argument('--joint-states', help='JointState topic (default <ns>/joint_states)')
     parser.add_argument('--odom', help='Odometry topic (default <ns>/odom)')
+    parser.add_argument('--wrench-prefix', metavar='PREFIX',
+                        help='contact wrenches on PREFIX/<frame token>/wrench '
+                             '(default <ns>/contacts)')
     parser.add_argument('--namespace', default='', type=_absolute,
                         help='the node namespace: outputs under <ns>/wbk/..., inputs in <ns>')
     parser.add_argument('--storage', choices=('mcap', 'sqlite3'), default='mcap',

@@ -23,7 +23,7 @@ from wbk_ros.bag.report import run_report as report
 from wbk_ros.bag.run.events import RunEvents
 from wbk_ros.bag.run.plan import (
     all_wrenches_recorded, config_of, input_topics, INPUT_TYPES, parameter_values, Refused,
-    start_model, wrench_topics)
+    start_model, wrench_fallback, wrench_topics)
 from wbk_ros.bag.run.progress import progress_bar
 from wbk_ros.bag.run.settings import RunSettings
 from wbk_ros.core import ModelError
@@ -109,6 +109,8 @@ class BagRun:
             config = config_of(values)
             notes += ('contact_detection: wrench (every contact frame has a wrench topic in the '
                       'bag)',)
+        elif 'contact_detection' not in values:
+            notes += wrench_fallback(options, config, available)
         if options.copy_all and options.tf > 0 and not TF_TOPICS.isdisjoint(available):
             notes += ("the input's /tf and /tf_static are not copied: --tf writes the tree "
                       '(--tf 0 copies them)',)

@@ -14,7 +14,7 @@ from wbk_ros.bag.run.settings import RunSettings
 from wbk_ros.core import ConfigError, ContactDetection, ModelError, RobotModel
 from wbk_ros.pipeline.config.model_source import model_of
 from wbk_ros.pipeline.config.parameters import Config, config_from_values
-from wbk_ros.pipeline.encode.topic_names import wrench_topic
+from wbk_ros.pipeline.encode.topic_names import topic_token, wrench_topic
 
 INPUT_TYPES = {'joint_states': 'sensor_msgs/msg/JointState', 'odom': 'nav_msgs/msg/Odometry',
                'robot_description': 'std_msgs/msg/String'}
@@ -48,11 +48,28 @@ def parameter_values(options: RunSettings) -> tuple:
     return values, notes
 
 
+def wrench_topic_of(options: RunSettings, frame: str) -> str:
+    """Return the wrench topic read for a contact frame: <ns>/contacts/, or --wrench-prefix."""
+    if options.wrench_prefix:
+        return f'{options.wrench_prefix.rstrip("/")}/{topic_token(frame)}/wrench'
+    return resolve(wrench_topic(frame), options.namespace, 'wbk')
+
+
 def all_wrenches_recorded(options: RunSettings, config: Config, available: dict) -> bool:
     """Tell whether the bag has a WrenchStamped topic for every contact frame."""
     return bool(config.contact_frames) and all(
-        available.get(resolve(wrench_topic(frame), options.namespace, 'wbk')) == WRENCH_TYPE
+        available.get(wrench_topic_of(options, frame)) == WRENCH_TYPE
         for frame in config.contact_frames)
+
+
+def wrench_fallback(options: RunSettings, config: Config, available: dict) -> tuple:
+    """Say why detection stays `fixed` where the bag holds wrenches elsewhere: (note,) or ()."""
+    elsewhere = sorted(topic for topic, kind in available.items() if kind == WRENCH_TYPE)
+    if not config.contact_frames or not elsewhere:
+        return ()
+    expected = ', '.join(wrench_topic_of(options, frame) for frame in config.contact_frames)
+    return (f'contact_detection: fixed, though the bag has WrenchStamped topics '
+            f'{", ".join(elsewhere)} (not {expected}: --wrench-prefix names where they are)',)
 
 
 def config_of(values: dict) -> Config:
@@ -86,8 +103,7 @@ def wrench_topics(options: RunSettings, config: Config, available: dict) -> tupl
     """Return ({topic: contact frame} of the wrenches read, the wrench topics the bag lacks)."""
     if config.contact_detection is not ContactDetection.WRENCH:
         return {}, []
-    topics = {resolve(wrench_topic(frame), options.namespace, 'wbk'): frame
-              for frame in config.contact_frames}
+    topics = {wrench_topic_of(options, frame): frame for frame in config.contact_frames}
     for topic in topics:
         if topic in available and available[topic] != WRENCH_TYPE:
             raise Refused(f'topic "{topic}" holds {available[topic]}, which wbk_bag cannot read '
