@@ -249,3 +249,42 @@ def test_wrench_topics_under_a_prefix_are_found_with_wrench_prefix_and_a_fallbac
     states = [data for _, data in read_bag(tmp_path / 'wrench')['/wbk/contact_states']]
     assert states == [data for _, data in read_bag(tmp_path / 'reference')[
         '/wbk/contact_states']] and len(set(states)) > 1, 'the wrenches found, stance changes'
+
+
+@pytest.mark.parametrize('storage', ['mcap', 'sqlite3'])
+def test_copied_inputs_keep_their_recorded_qos_and_a_custom_type_its_hash(tmp_path, storage):
+    from rosbags.highlevel import AnyReader
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from rosbags.rosbag2.metadata import Qos, QosDurability, QosHistory, QosLiveliness
+    from rosbags.rosbag2.metadata import QosReliability, QosTime
+    from wbk_ros.bag.output.sink import TYPESTORE
+    never = QosTime(0x7FFFFFFF, 0xFFFFFFFF)
+    best_effort = Qos(QosHistory.KEEP_LAST, 10, QosReliability.BEST_EFFORT,
+                      QosDurability.VOLATILE, never, never, QosLiveliness.AUTOMATIC, never, False)
+    from rosbags.typesys import get_types_from_msg, get_typestore, Stores
+    store = get_typestore(Stores.EMPTY)
+    store.register(get_types_from_msg('float64 voltage\n', 'my_robot_msgs/msg/Battery'))
+    custom_hash = store.hash_rihs01('my_robot_msgs/msg/Battery')
+    bag = tmp_path / 'in'
+    plugin = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}[storage]
+    with Writer(bag, version=Writer.VERSION_LATEST, storage_plugin=plugin) as writer:
+        connections = {
+            '/odom': writer.add_connection('/odom', 'nav_msgs/msg/Odometry', typestore=TYPESTORE),
+            '/joint_states': writer.add_connection(
+                '/joint_states', 'sensor_msgs/msg/JointState', typestore=TYPESTORE,
+                offered_qos_profiles=[best_effort]),
+            '/robot/battery': writer.add_connection(
+                '/robot/battery', 'my_robot_msgs/msg/Battery', msgdef='float64 voltage\n',
+                rihs01=custom_hash)}
+        for n, (log_ns, topic, data) in enumerate(motion(TALOS_MODEL, 20)):
+            writer.write(connections[topic], log_ns, data)
+            if n % 5 == 0:
+                writer.write(connections['/robot/battery'], log_ns,
+                             b'\x00\x01\x00\x00' + bytes(8))
+    assert wbk(bag, '-o', tmp_path / 'out', '--urdf', robot_urdf(TALOS), '--copy-all',
+               '--storage', storage, '--quiet') == 0
+    with AnyReader([tmp_path / 'out']) as reader:
+        by_topic = {connection.topic: connection for connection in reader.connections}
+        assert by_topic['/joint_states'].ext.offered_qos_profiles == [best_effort]
+        assert by_topic['/robot/battery'].digest == custom_hash
+        assert sum(1 for _ in reader.messages(connections=[by_topic['/robot/battery']])) == 6

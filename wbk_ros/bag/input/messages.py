@@ -15,6 +15,15 @@ class BagMessage(NamedTuple):
     data: bytes
 
 
+class RecordedTopic(NamedTuple):
+    """What a bag recorded of a topic beside its type: the QoS offered, the type's hash."""
+
+    qos: tuple = ()
+    """rosbags Qos profiles the publishers offered; () where the bag does not say."""
+    type_hash: str = ''
+    """RIHS01 hash of the message type; '' where the bag does not say."""
+
+
 class BagError(Exception):
     """The input cannot be read at all (not a bag, unknown storage)."""
 

@@ -13,13 +13,15 @@ import heapq
 from pathlib import Path
 import re
 import struct
-from typing import Iterator
+from typing import Iterator, Optional
 
 from mcap.data_stream import ReadDataStream
 from mcap.reader import make_reader
 from mcap.records import Channel, Chunk, Message, Schema
 from mcap.stream_reader import breakup_chunk, StreamReader
-from wbk_ros.bag.input.messages import BagDamage, BagError, BagMessage, raise_missing
+from rosbags.rosbag2.metadata import parse_qos
+from wbk_ros.bag.input.messages import (
+    BagDamage, BagError, BagMessage, raise_missing, RecordedTopic)
 from wbk_ros.bag.input.order import in_log_order
 from wbk_ros.bag.input.sqlite_bag import SqliteBag
 import yaml
@@ -34,7 +36,7 @@ def open_bag(path: Path) -> 'McapBag | SqliteBag':
     mcaps, sqlites = _split_files(path, '.mcap'), _split_files(path, '.db3')
     missing = tuple(entry for entry in listed_files(path) if not (path / entry[0]).exists())
     if mcaps:
-        return McapBag(mcaps, missing)
+        return McapBag(mcaps, missing, recorded_topics(path))
     if sqlites:
         return SqliteBag(sqlites, missing)
     if missing:
@@ -62,10 +64,12 @@ class McapBag:
 
     storage = 'mcap'
 
-    def __init__(self, files: list, missing: tuple = ()):
+    def __init__(self, files: list, missing: tuple = (), recorded: Optional[dict] = None):
         self.files = files
         self.missing = missing
         """Files metadata.yaml lists that are not there: (name, first and last log time)."""
+        self._recorded = recorded or {}
+        """Topic -> RecordedTopic, from metadata.yaml."""
         self._summaries = {file: _summary(file) for file in files}
         """Each file's MCAP summary, parsed once; None where unusable (a file cut short)."""
 
@@ -103,6 +107,17 @@ class McapBag:
                 if channel.topic == topic and schema is not None:
                     return schema.data.decode(errors='replace')
         return ''
+
+    def recorded(self, topic: str) -> RecordedTopic:
+        """Return the QoS and type hash recorded: metadata.yaml's, else the channel's QoS."""
+        if topic in self._recorded:
+            return self._recorded[topic]
+        for summary in self._summaries.values():
+            for channel in summary.channels.values() if summary is not None else ():
+                if channel.topic == topic and 'offered_qos_profiles' in channel.metadata:
+                    return RecordedTopic(tuple(parse_qos(
+                        channel.metadata['offered_qos_profiles'])))
+        return RecordedTopic()
 
     def message_count(self, topics: set) -> tuple:
         """(messages of `topics`, seconds of log time) from the summaries; (None, 0) if cut."""
@@ -236,6 +251,19 @@ def _mcap_reason(error: Exception) -> str:
     if isinstance(error, (EOFError, struct.error)) or 'EndOfFile' in type(error).__name__:
         return 'the file ends inside a record (a recording cut short)'
     return f'{type(error).__name__}: {text}'
+
+
+def recorded_topics(path: Path) -> dict:
+    """Return {topic: RecordedTopic} of metadata.yaml's topics ({} where there is none)."""
+    try:
+        information = yaml.safe_load((path / 'metadata.yaml').read_text())[
+            'rosbag2_bagfile_information']
+        return {entry['topic_metadata']['name']: RecordedTopic(
+            tuple(parse_qos(entry['topic_metadata'].get('offered_qos_profiles') or [])),
+            entry['topic_metadata'].get('type_description_hash') or '')
+            for entry in information.get('topics_with_message_count') or []}
+    except (OSError, yaml.YAMLError, KeyError, TypeError, ValueError, AttributeError):
+        return {}
 
 
 def listed_files(path: Path) -> list:

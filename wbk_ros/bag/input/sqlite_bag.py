@@ -7,7 +7,8 @@ from pathlib import Path
 import sqlite3
 from typing import Iterator
 
-from wbk_ros.bag.input.messages import BagDamage, BagMessage, raise_missing
+from rosbags.rosbag2.metadata import parse_qos
+from wbk_ros.bag.input.messages import BagDamage, BagMessage, raise_missing, RecordedTopic
 
 
 class SqliteBag:
@@ -37,8 +38,30 @@ class SqliteBag:
         return topics
 
     def definition(self, topic: str) -> str:
-        """Return '' : a sqlite3 bag keeps no message definitions."""
+        """Return the definition the message_definitions table gives a topic's type ('' none)."""
+        kind = self.topics().get(topic)
+        for file in self.files:
+            rows = self._optional(file, 'SELECT encoded_message_definition FROM '
+                                        'message_definitions WHERE topic_type = ?', (kind,))
+            if rows:
+                return rows[0][0]
         return ''
+
+    def recorded(self, topic: str) -> RecordedTopic:
+        """Return the QoS and type hash of the topics table (none from older schemas)."""
+        for file in self.files:
+            rows = self._optional(file, 'SELECT offered_qos_profiles, type_description_hash '
+                                        'FROM topics WHERE name = ?', (topic,))
+            if rows:
+                return RecordedTopic(tuple(parse_qos(rows[0][0] or '[]')), rows[0][1] or '')
+        return RecordedTopic()
+
+    def _optional(self, file: Path, query: str, parameters=()) -> list:
+        """Run a query on a table or column older schemas lack: [] where it fails."""
+        try:
+            return self._query(file, query, parameters)
+        except BagDamage:
+            return []
 
     def message_count(self, topics: set) -> tuple:
         """(messages of `topics`, seconds of log time) of every file."""

@@ -57,7 +57,8 @@ class BagSink:
         """Write every held message."""
         self._writer.flush()
 
-    def connection(self, topic: str, msgtype: str, definition: str = '', qos: tuple = ()):
+    def connection(self, topic: str, msgtype: str, definition: str = '', qos: tuple = (),
+                   type_hash: str = ''):
         """
         Return the writer's connection of a topic, added on first use.
 
@@ -67,7 +68,7 @@ class BagSink:
         connection = self._connections.get(topic)
         if connection is None:
             connection = self._connections[topic] = self._writer.add_connection(
-                topic, msgtype, definition, qos)
+                topic, msgtype, definition, qos, type_hash)
         return connection
 
     def add(self, output: Output) -> Sender:

@@ -18,21 +18,38 @@ import shutil
 import signal
 import struct
 
-from rosbags.typesys import TypesysError
+from rosbags.typesys import get_types_from_msg, get_typestore, Stores, TypesysError
 
 from wbk_ros.bag.output.mcap_storage import BagWriter
 from wbk_ros.bag.output.paths import OUTPUT_MARK, OUTPUT_MARK_VALUE
 from wbk_ros.bag.output.sink import TYPESTORE, UNKNOWN_HASH
 
 
-def add_connection(writer: BagWriter, topic: str, msgtype: str, definition: str, qos: tuple):
-    """Add a connection: rosbags' typestore definition, else the input's `definition`."""
+def add_connection(writer: BagWriter, topic: str, msgtype: str, definition: str, qos: tuple,
+                   type_hash: str = ''):
+    """
+    Add a connection: rosbags' typestore definition, else the input's `definition`.
+
+    A type the typestore lacks (a robot's own message) keeps the input's `type_hash`, else the
+    hash its definition gives, so that readers that check it (rosbags' AnyReader) open the bag.
+    """
     try:
         return writer.add_connection(topic, msgtype, typestore=TYPESTORE,
                                      offered_qos_profiles=qos)
     except TypesysError:
-        return writer.add_connection(topic, msgtype, msgdef=definition, rihs01=UNKNOWN_HASH,
+        return writer.add_connection(topic, msgtype, msgdef=definition,
+                                     rihs01=type_hash or definition_hash(msgtype, definition),
                                      offered_qos_profiles=qos)
+
+
+def definition_hash(msgtype: str, definition: str) -> str:
+    """Return the RIHS01 hash of a ros2msg definition; UNKNOWN_HASH where it cannot be parsed."""
+    try:
+        store = get_typestore(Stores.EMPTY)
+        store.register(get_types_from_msg(definition, msgtype))
+        return store.hash_rihs01(msgtype)
+    except Exception:  # noqa: B902 - rosbags raises several types for a definition it cannot read
+        return UNKNOWN_HASH
 
 
 class LocalWriter:
@@ -57,9 +74,10 @@ class LocalWriter:
         """Return how many messages are put and not yet written."""
         return len(self._held)
 
-    def add_connection(self, topic: str, msgtype: str, definition: str = '', qos: tuple = ()):
+    def add_connection(self, topic: str, msgtype: str, definition: str = '', qos: tuple = (),
+                       type_hash: str = ''):
         """Add a topic; return the handle its messages are written with."""
-        return add_connection(self._writer, topic, msgtype, definition, qos)
+        return add_connection(self._writer, topic, msgtype, definition, qos, type_hash)
 
     def put(self, connection, log_ns: int, data) -> None:
         """Hold a copy of `data` to write on `connection` at `log_ns`."""
@@ -125,9 +143,10 @@ class ProcessWriter:
         """Return how many messages are put and not yet sent to the child."""
         return len(self._entries) // ENTRY.size
 
-    def add_connection(self, topic: str, msgtype: str, definition: str = '', qos: tuple = ()):
+    def add_connection(self, topic: str, msgtype: str, definition: str = '', qos: tuple = (),
+                       type_hash: str = ''):
         """Add a topic in the child; return its index there."""
-        self._pipe.send(('connection', topic, msgtype, definition, qos))
+        self._pipe.send(('connection', topic, msgtype, definition, qos, type_hash))
         self._count += 1
         return self._count - 1
 

@@ -166,7 +166,8 @@ class BagRun:
                     connection = copies.get(message.topic)
                     if connection is None:
                         connection = copies[message.topic] = self.sink.connection(
-                            message.topic, message.msgtype, self.bag.definition(message.topic))
+                            message.topic, message.msgtype, self.bag.definition(message.topic),
+                            *self.bag.recorded(message.topic))
                     write(connection, message.log_ns, message.data)
                 handler = handlers.get(message.topic)
                 if handler is not None:
