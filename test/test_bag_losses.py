@@ -1,10 +1,13 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""No output of wbk_bag is lost silently: an error inside a run is that run's failure."""
+"""No output of wbk_bag is lost silently: errors fail the run; rate caps deliver the cap."""
 import csv
 
-from support.bag_files import read_bag
+import pytest
+from support.bag_files import motion, read_bag, write_bag
+from support.robots import robot_urdf, TALOS
 from test_bag import run, talos_bag
+from wbk_ros.core import RobotModel
 from wbk_ros.pipeline.estimate.estimator import Estimator
 
 
@@ -40,3 +43,16 @@ def test_an_error_inside_a_run_fails_it_in_one_line_with_no_output(
                     'no output written'], err
     assert 'Traceback' not in err
     assert not (tmp_path / 'out').exists() and not (tmp_path / 'u.csv').exists()
+
+
+@pytest.mark.parametrize('rate_hz, cap', [(100.0, 30.0), (333.0, 30.0), (100.0, 20.0)])
+def test_a_rate_cap_delivers_the_cap_where_the_input_allows(tmp_path, rate_hz, cap):
+    model = RobotModel.from_file(robot_urdf(TALOS))
+    seconds = 3.0
+    bag = write_bag(tmp_path / 'in', motion(model, int(seconds * rate_hz), rate_hz=rate_hz),
+                    urdf=robot_urdf(TALOS).read_text())
+    assert run(bag, '-o', tmp_path / 'out', '--tf', cap, '-p', f'markers_rate:={cap}') == 0
+    out = read_bag(tmp_path / 'out')
+    expected = seconds * cap
+    assert abs(len(out['/tf']) - expected) <= 1, (len(out['/tf']), expected)
+    assert abs(len(out['/wbk/markers']) - expected) <= 1, (len(out['/wbk/markers']), expected)

@@ -22,6 +22,7 @@ from rosbags.interfaces import (
 )
 
 from wbk_ros.core import RobotModel
+from wbk_ros.pipeline.encode.rate_cap import RateCap
 from wbk_ros.pipeline.estimate.result import UpdateResult
 from wbk_ros.pipeline.ingest.events import ProcessorListener
 from wbk_ros.wire.tf_template import TransformsTemplate
@@ -45,7 +46,7 @@ class TransformWriter(ProcessorListener):
     def __init__(self, rate: float, write_tf: Callable[[bytes], None],
                  write_static: Callable[[bytes], None], world_frame: Callable[[], str],
                  base_frame: Callable[[], str]):
-        self._period_ns = int(round(1e9 / rate))
+        self._cap = RateCap(rate)
         self._write_tf, self._write_static = write_tf, write_static
         self._world_frame, self._base_frame = world_frame, base_frame
         self._joints: list = []
@@ -53,7 +54,6 @@ class TransformWriter(ProcessorListener):
         self._template: Optional[TransformsTemplate] = None
         self._template_frames: tuple = ()
         self._static: Optional[TransformsTemplate] = None
-        self._last_ns: Optional[int] = None
 
     def on_model(self, model: RobotModel) -> None:
         """Write the fixed joints on /tf_static; the moving ones go on /tf from now on."""
@@ -61,7 +61,8 @@ class TransformWriter(ProcessorListener):
                  if kind not in MOVING]
         self._joints = [(parent, child) for _, kind, parent, child in model.urdf_joints
                         if kind in MOVING]
-        self._template, self._last_ns = None, None
+        self._template = None
+        self._cap.restart()
         self._rows: Optional[tuple] = None
         """(parent rows, child rows) of the moving joints in the link poses, once known."""
         static = TransformsTemplate(fixed)
@@ -73,11 +74,9 @@ class TransformWriter(ProcessorListener):
 
     def on_update(self, result: UpdateResult) -> None:
         """Write /tf for this update when a period has passed (or time ran back)."""
-        last = self._last_ns
-        if not result.with_base or not (last is None or result.received_ns < last
-                                        or result.received_ns - last >= self._period_ns):
+        if not result.with_base or not self._cap.due(result.received_ns):
             return
-        self._last_ns = result.received_ns
+        self._cap.took(result.received_ns)
         k = result.kinematics
         frames = ((self._world_frame(), self._base_frame()), *self._joints)
         if self._template is None or frames != self._template_frames:

@@ -22,6 +22,7 @@ from wbk_ros.core import WholeBodyKinematics
 from wbk_ros.core.contacts import IN_CONTACT
 from wbk_ros.core.support_polygon import signed_distance, support_polygon
 from wbk_ros.pipeline.encode import outputs
+from wbk_ros.pipeline.encode.rate_cap import RateCap
 from wbk_ros.pipeline.estimate.result import UpdateResult
 from wbk_ros.wire.marker_template import MarkerArrayTemplate, MarkerSpec
 
@@ -74,7 +75,7 @@ class MarkerOutput:
         self._send = sink.add(outputs.MARKERS)
         self._with_com = with_com
         """The model has mass: without, the CoM and its projection are deleted, not drawn."""
-        self._period_ns = int(round(1e9 / rate))
+        self._cap = RateCap(rate)
         count, tasks = len(kinematics.contact_frames), len(kinematics.task_frames)
         self._specs = [
             MarkerSpec('com', 0, Marker.SPHERE, (0.06, 0.06, 0.06), COM_COLOR),
@@ -86,14 +87,12 @@ class MarkerOutput:
             *(MarkerSpec('task_axes', 3 * i + axis, Marker.ARROW, (0.008, 0.016, 0.02),
                          AXIS_COLORS[axis], 2) for i in range(tasks) for axis in range(3))]
         self._templates: dict = {}
-        self._last_ns: Optional[int] = None
         self._first = True
         """A new set-up (model or frame sets): its first array starts with DELETEALL."""
 
     def due(self, receipt_ns: int) -> bool:
         """Tell whether an update received at `receipt_ns` sends markers (time back: yes)."""
-        last = self._last_ns
-        return last is None or receipt_ns - last >= self._period_ns or receipt_ns < last
+        return self._cap.due(receipt_ns)
 
     def send(self, result: UpdateResult, world_frame: str) -> None:
         """Write the markers of an update into the template and send it."""
@@ -102,7 +101,7 @@ class MarkerOutput:
         template.stamp(*result.stamp)
         self._send(template.buffer)
         self._first = False
-        self._last_ns = result.received_ns
+        self._cap.took(result.received_ns)
 
     def _template(self, world_frame: str, delete_all_first: bool) -> MarkerArrayTemplate:
         key = (world_frame, delete_all_first)
