@@ -5,6 +5,7 @@
 from collections import deque
 import heapq
 import logging
+import struct
 from typing import Iterator
 
 from wbk_ros.bag.input.messages import BagDamage, BagMessage
@@ -16,44 +17,70 @@ STAMP_WINDOW_NS = 50_000_000
 """Log time over which one topic's messages are put in stamp order: recorders jitter by ms."""
 
 
+UINT32, TWO_UINT32 = struct.Struct('<I'), struct.Struct('<II')
+
+
+def stream_of(data: bytes) -> tuple:
+    """
+    Return what tells one publisher's joint states from another's: size, frame_id, first name.
+
+    Read around the alignment padding, which publishers leave as whatever their buffer held.
+    """
+    try:
+        length = UINT32.unpack_from(data, STAMP_END)[0]
+        names_at = STAMP_END + 4 + length + (-(4 + length) % 4)
+        count, first = TWO_UINT32.unpack_from(data, names_at)
+        return (len(data), data[STAMP_END + 4:STAMP_END + 4 + length], count,
+                data[names_at + 8:names_at + 8 + first])
+    except struct.error:
+        return (len(data),)
+
+
 def in_stamp_order(messages: Iterator[BagMessage], topic: str,
                    window_ns: int = STAMP_WINDOW_NS) -> Iterator[BagMessage]:
     """
-    Yield messages with those of `topic` in header-stamp order within `window_ns` of log time.
+    Yield messages with each stream of `topic` in header-stamp order within `window_ns`.
 
-    A recorder logs a message when it comes, a few ms off its stamp: the topic's messages are
-    permuted among their own places by stamp, every other message keeps its place, so recorder
-    jitter makes no stamp go backwards. Bytes that hold no stamp keep their place too.
+    A recorder logs a message when it comes, a few ms off its stamp: each stream's messages (one
+    publisher's, stream_of) are permuted among their own places by stamp, every other message
+    keeps its place, so recorder jitter makes no stream's stamp go backwards, while publishers
+    stamped apart (arms 20 ms behind legs) keep the order they came in. Bytes that hold no stamp
+    keep their place too.
     """
     held: deque = deque()
-    """(log time, message or None): the messages of the window, None for a place of `topic`."""
-    stamped: list = []
-    """(stamp, arrival, message) of the topic's messages in the window."""
+    """(log time, message, or the stream whose place it is): the messages of the window."""
+    stamped: dict = {}
+    """Stream -> heap of (stamp, arrival, message) of its messages in the window."""
     arrival = 0
     push, pop, hold, release = heapq.heappush, heapq.heappop, held.append, held.popleft
     try:
         for message in messages:
             log_ns = message.log_ns
-            if message.topic == topic and len(message.data) >= STAMP_END:
+            data = message.data
+            if message.topic == topic and len(data) >= STAMP_END:
                 arrival += 1
-                push(stamped, (read_stamp(message.data), arrival, message))
-                hold((log_ns, None))
+                stream = stream_of(data)
+                heap = stamped.get(stream)
+                if heap is None:
+                    heap = stamped[stream] = []
+                push(heap, (read_stamp(data), arrival, message))
+                hold((log_ns, heap))
             else:
                 hold((log_ns, message))
             oldest = log_ns - window_ns
             while held[0][0] < oldest:
                 kept = release()[1]
-                yield kept if kept is not None else pop(stamped)[2]
+                yield kept if kept.__class__ is not list else pop(kept)[2]
     except BagDamage:
-        yield from _release(held, stamped)
+        yield from _release(held)
         raise
-    yield from _release(held, stamped)
+    yield from _release(held)
 
 
-def _release(held: deque, stamped: list) -> Iterator[BagMessage]:
+def _release(held: deque) -> Iterator[BagMessage]:
     while held:
         _, kept = held.popleft()
-        yield kept if kept is not None else heapq.heappop(stamped)[2]
+        yield kept if kept.__class__ is not list else heapq.heappop(kept)[2]
 
 
 def in_log_order(messages: Iterator[BagMessage], file_name: str) -> Iterator[BagMessage]:
