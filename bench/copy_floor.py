@@ -45,7 +45,7 @@ def main() -> int:
         for topic, kind, size in once:
             bag_out.write(connect(topic, kind), 0, bytes(size))
         write = bag_out.write
-        for record in bag.records(set(INPUTS)):
+        for record in bag.messages(set(INPUTS)):
             connection = copies.get(record.topic)
             if connection is None:
                 connection = copies[record.topic] = connect(record.topic, record.msgtype)
