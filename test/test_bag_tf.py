@@ -103,3 +103,44 @@ def test_a_template_stamps_every_transform_negative_seconds_too():
     assert [(t.header.stamp.sec, t.header.stamp.nanosec) for t in message.transforms] == [
         (-3, 4_000_000_000)] * 2
     assert [t.transform.rotation.w for t in message.transforms] == [1.0, 1.0]
+
+
+def test_a_base_frame_that_is_not_the_root_gives_one_tree_from_the_world(tmp_path):
+    from nav_msgs.msg import Odometry
+    from rclpy.serialization import serialize_message
+    from support.robots import DEMO_URDF
+    demo = RobotModel.from_file(DEMO_URDF)
+    root_M_imu = demo.root_from_frame('imu_link')
+    messages = []
+    for log_ns, topic, data in motion(demo, 200):
+        if topic == '/odom':
+            odometry = deserialize_message(data, Odometry)
+            p, o = odometry.pose.pose.position, odometry.pose.pose.orientation
+            world_M_root = pin.XYZQUATToSE3(np.array([p.x, p.y, p.z, o.x, o.y, o.z, o.w]))
+            x, y, z, qx, qy, qz, qw = pin.SE3ToXYZQUAT(world_M_root * root_M_imu)
+            odometry.child_frame_id = 'imu_link'
+            p.x, p.y, p.z, o.x, o.y, o.z, o.w = x, y, z, qx, qy, qz, qw
+            odometry.twist.twist.linear.x = odometry.twist.twist.angular.z = 0.0
+            data = serialize_message(odometry)
+        messages.append((log_ns, topic, data))
+    bag = write_bag(tmp_path / 'in', messages, urdf=DEMO_URDF.read_text())
+    assert run(bag, '-o', tmp_path / 'out', '-p', 'base_frame:=imu_link', '--tf', '30') == 0
+    topics = read_bag(tmp_path / 'out')
+    statics = TYPESTORE.deserialize_cdr(topics['/tf_static'][0][1], TF).transforms
+    poses = dict(topics['/wbk/link_poses'])
+    names = yaml.safe_load(deserialize_message(topics['/wbk/link_names'][0][1], String).data)
+    for log_ns, data in topics['/tf']:
+        transforms = [*TYPESTORE.deserialize_cdr(data, TF).transforms, *statics]
+        children = [t.child_frame_id for t in transforms]
+        assert len(children) == len(set(children)), 'every frame has one parent'
+        edges = {t.child_frame_id: (t.header.frame_id, se3(t.transform)) for t in transforms}
+        published = deserialize_message(poses[log_ns], PoseArray)
+        for name, pose in zip(names, published.poses):
+            chain, frame = pin.SE3.Identity(), name
+            while frame in edges:
+                parent, transform = edges[frame]
+                chain, frame = transform * chain, parent
+            assert frame == 'odom', (name, frame)
+            p, o = pose.position, pose.orientation
+            expected = pin.XYZQUATToSE3(np.array([p.x, p.y, p.z, o.x, o.y, o.z, o.w]))
+            assert np.allclose(chain.homogeneous, expected.homogeneous, atol=1e-12), name

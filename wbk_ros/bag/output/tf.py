@@ -41,14 +41,21 @@ MOVING = ('revolute', 'continuous', 'prismatic', 'floating', 'planar')
 
 
 class TransformWriter(ProcessorListener):
-    """Writes /tf from the updates at `rate` Hz of log time, and /tf_static once per model."""
+    """
+    Writes /tf from the updates at `rate` Hz of log time, and /tf_static once per model.
+
+    The tree is robot_state_publisher's, rooted at the URDF's root link: world -> root from the
+    held base (whatever frame the odometry named), then every joint, so each frame has one
+    parent.
+    """
 
     def __init__(self, rate: float, write_tf: Callable[[bytes], None],
-                 write_static: Callable[[bytes], None], world_frame: Callable[[], str],
-                 base_frame: Callable[[], str]):
+                 write_static: Callable[[bytes], None], world_frame: Callable[[], str]):
         self._cap = RateCap(rate)
         self._write_tf, self._write_static = write_tf, write_static
-        self._world_frame, self._base_frame = world_frame, base_frame
+        self._world_frame = world_frame
+        self._root = ''
+        """The URDF's root link: the child of the world -> robot transform."""
         self._joints: list = []
         """(parent link, child link) of every moving joint."""
         self._template: Optional[TransformsTemplate] = None
@@ -61,7 +68,7 @@ class TransformWriter(ProcessorListener):
                  if kind not in MOVING]
         self._joints = [(parent, child) for _, kind, parent, child in model.urdf_joints
                         if kind in MOVING]
-        self._template = None
+        self._template, self._root = None, model.root_link
         self._cap.restart()
         self._rows: Optional[tuple] = None
         """(parent rows, child rows) of the moving joints in the link poses, once known."""
@@ -78,7 +85,7 @@ class TransformWriter(ProcessorListener):
             return
         self._cap.took(result.received_ns)
         k = result.kinematics
-        frames = ((self._world_frame(), self._base_frame()), *self._joints)
+        frames = ((self._world_frame(), self._root), *self._joints)
         if self._template is None or frames != self._template_frames:
             self._template, self._template_frames = TransformsTemplate(frames), frames
             self._rows = None

@@ -204,8 +204,7 @@ class BagRun:
         static = sink.connection('/tf_static', TF_TYPE, qos=(LATCHED,))
         return TransformWriter(rate, lambda data: sink.write(tf, sink.log_ns, data),
                                lambda data: sink.write(static, sink.log_ns, data),
-                               lambda: self.processor.world_frame,
-                               lambda: self.processor.state.base_frame)
+                               lambda: self.processor.world_frame)
 
     def _joint_state(self, message: BagMessage) -> None:
         self.events.joint_states += 1
