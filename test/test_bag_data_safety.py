@@ -3,6 +3,7 @@
 """wbk_bag touches only what it wrote: every output path judged against the inputs first."""
 import hashlib
 from pathlib import Path
+import subprocess
 
 import pytest
 from support.bag_files import motion, read_bag, write_bag
@@ -85,3 +86,33 @@ def test_a_csv_that_is_the_output_and_a_report_that_is_no_png_are_refused_up_fro
     assert run(bag, '-o', tmp_path / 'out', '--report', tmp_path / 'r.mcap', *CONTACTS) == 1
     assert one_line(capsys) == (f'wbk_bag: --report {tmp_path / "r.mcap"} must end in .png')
     assert [path.name for path in tmp_path.iterdir()] == [bag.name]
+
+
+@pytest.fixture
+def small_disk(tmp_path):
+    """Return a folder on a file system of 256 KiB: a disk that fills."""
+    folder = tmp_path / 'disk'
+    folder.mkdir()
+    mounted = subprocess.run(['mount', '-t', 'tmpfs', '-o', 'size=256k', 'tmpfs', str(folder)],
+                             capture_output=True, text=True)
+    if mounted.returncode != 0:
+        pytest.skip(f'no tmpfs to fill here: {mounted.stderr.strip()}')
+    try:
+        yield folder
+    finally:
+        subprocess.run(['umount', str(folder)], check=True)
+
+
+@pytest.mark.parametrize('jobs', ['1', '2'])
+@pytest.mark.parametrize('what', ['bag', 'csv'])
+def test_a_full_disk_is_one_line_and_leaves_nothing_behind(
+        tmp_path, small_disk, capsys, jobs, what):
+    bag = talos_bag(tmp_path, count=1500)
+    target = ('-o', small_disk / 'out') if what == 'bag' else (
+        '-o', tmp_path / 'out', '--csv', small_disk / 'u.csv')
+    assert run(bag, *target, '--jobs', jobs, *CONTACTS) == 1
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and 'Traceback' not in err, err
+    assert err.startswith(f'wbk_bag: cannot write {small_disk}') and err.endswith(
+        'No space left on device'), err
+    assert list(small_disk.iterdir()) == [] and not (tmp_path / 'out').exists()

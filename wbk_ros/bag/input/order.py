@@ -22,18 +22,18 @@ UINT32, TWO_UINT32 = struct.Struct('<I'), struct.Struct('<II')
 
 def stream_of(data: bytes) -> tuple:
     """
-    Return what tells one publisher's joint states from another's: size, frame_id, first name.
+    Return what tells one publisher's joint states from another's: its name count, first name.
 
-    Read around the alignment padding, which publishers leave as whatever their buffer held.
+    The pipeline's stream is the name list; its count and first name are read around the
+    alignment padding, which publishers leave as whatever their buffer held.
     """
     try:
         length = UINT32.unpack_from(data, STAMP_END)[0]
         names_at = STAMP_END + 4 + length + (-(4 + length) % 4)
         count, first = TWO_UINT32.unpack_from(data, names_at)
-        return (len(data), data[STAMP_END + 4:STAMP_END + 4 + length], count,
-                data[names_at + 8:names_at + 8 + first])
+        return count, data[names_at + 8:names_at + 8 + first]
     except struct.error:
-        return (len(data),)
+        return ()
 
 
 def in_stamp_order(messages: Iterator[BagMessage], topic: str,
@@ -42,10 +42,10 @@ def in_stamp_order(messages: Iterator[BagMessage], topic: str,
     Yield messages with each stream of `topic` in header-stamp order within `window_ns`.
 
     A recorder logs a message when it comes, a few ms off its stamp: each stream's messages (one
-    publisher's, stream_of) are permuted among their own places by stamp, every other message
-    keeps its place, so recorder jitter makes no stream's stamp go backwards, while publishers
-    stamped apart (arms 20 ms behind legs) keep the order they came in. Bytes that hold no stamp
-    keep their place too.
+    publisher's name list, stream_of) are permuted among their own places by stamp, every other
+    message keeps its place, so recorder jitter makes no stream's stamp go backwards, while
+    publishers stamped apart (arms 20 ms behind legs) keep the order they came in. Bytes that
+    hold no stamp keep their place too.
     """
     held: deque = deque()
     """(log time, message, or the stream whose place it is): the messages of the window."""

@@ -98,6 +98,14 @@ class McapStorage(McapWriter):
         if bio.tell() > CHUNK_BYTES:
             self.close_chunk()
 
+    def close(self, version: int, metadata: str) -> None:
+        """Finish the file as rosbags does; the file is closed even where that fails."""
+        bio = self.bio
+        try:
+            super().close(version, metadata)
+        finally:
+            bio.close()
+
     def close_chunk(self) -> None:
         """Write the open chunk and its message indexes, as rosbags' close_chunk does."""
         chunk, bio = self.chunk, self.bio

@@ -26,6 +26,13 @@ class PathRefused(Exception):
     """A path cannot be written as asked; the text says why in one line."""
 
 
+class OutputFailed(Exception):
+    """Writing an output failed (a full disk): the path and the system's reason, one line."""
+
+    def __init__(self, path: Path, error: OSError):
+        super().__init__(f'cannot write {path}: {error.strerror or error}')
+
+
 class OutputPaths:
     """The output bag, CSV and report of one run: checked, staged, then put in place."""
 
@@ -48,6 +55,8 @@ class OutputPaths:
                                   'name a file beside it')
             self._check_file(path)
         self._staging_dir: Optional[Path] = None
+        self._staged_files: dict = {}
+        """Final path -> the hidden file beside it that is written until the run ends."""
 
     def _check_output(self, source: Path, target: Path) -> None:
         if overlaps(target, source):
@@ -78,16 +87,30 @@ class OutputPaths:
                                                   dir=target.parent))
         return self._staging_dir / target.name
 
+    def staged_file(self, path: Path) -> Path:
+        """Return where the CSV or report `path` is written until the run ends (beside it)."""
+        handle, staged = tempfile.mkstemp(prefix=f'.{path.name}.', suffix='.wbk_bag',
+                                          dir=path.resolve().parent)
+        os.close(handle)
+        self._staged_files[path] = Path(staged)
+        return Path(staged)
+
     def commit(self) -> None:
-        """Put the written bag in place of OUTPUT (a previous output bag is removed first)."""
+        """Put the bag in place of OUTPUT (a previous output bag removed first), then the files."""
         target = self.output.resolve()
         if target.exists() and replaceable(target):
             shutil.rmtree(target)
         os.rename(self._staging_dir / target.name, target)
+        for path, staged in self._staged_files.items():
+            os.replace(staged, path)
+        self._staged_files = {}
         self.abandon()
 
     def abandon(self) -> None:
         """Remove what is staged (the run did not end)."""
+        for staged in self._staged_files.values():
+            staged.unlink(missing_ok=True)
+        self._staged_files = {}
         if self._staging_dir is not None:
             shutil.rmtree(self._staging_dir, ignore_errors=True)
             self._staging_dir = None

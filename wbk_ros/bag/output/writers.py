@@ -11,6 +11,7 @@ either way. Where shared memory lacks the room (a container's small /dev/shm), t
 written here.
 """
 
+from contextlib import suppress
 import multiprocessing
 from multiprocessing import shared_memory
 from pathlib import Path
@@ -91,9 +92,21 @@ class LocalWriter:
         self._held.clear()
 
     def close(self) -> None:
-        """Write what is held and finish the bag."""
-        self.flush()
-        self._writer.close()
+        """Write what is held and finish the bag; its files are closed even where that fails."""
+        if self._writer is None:
+            return
+        writer, self._writer = self._writer, None
+        try:
+            write = writer.write
+            for connection, log_ns, data in self._held:
+                write(connection, log_ns, data)
+            writer.close()
+        except BaseException:
+            with suppress(Exception):
+                writer.abort()
+            raise
+        finally:
+            self._held.clear()
 
 
 SLAB_BYTES = 8 << 20
@@ -146,7 +159,7 @@ class ProcessWriter:
     def add_connection(self, topic: str, msgtype: str, definition: str = '', qos: tuple = (),
                        type_hash: str = ''):
         """Add a topic in the child; return its index there."""
-        self._pipe.send(('connection', topic, msgtype, definition, qos, type_hash))
+        self._send(('connection', topic, msgtype, definition, qos, type_hash))
         self._count += 1
         return self._count - 1
 
@@ -155,7 +168,7 @@ class ProcessWriter:
         size = len(data)
         if size > SLAB_BYTES:
             self.flush()
-            self._pipe.send(('write', [(connection, log_ns, bytes(data))]))
+            self._send(('write', [(connection, log_ns, bytes(data))]))
             return
         if self._at + size > SLAB_BYTES:
             self.flush()
@@ -168,18 +181,38 @@ class ProcessWriter:
         if not self._entries:
             return
         self._busy[self._slab] = True
-        self._pipe.send(('slab', self._slab, self._entries))
+        self._send(('slab', self._slab, self._entries))
         self._slab = self._free_slab()
         self._view = self._slabs[self._slab].buf
         self._at, self._entries = 0, bytearray()
+
+    def _send(self, request: tuple) -> None:
+        """Send a request to the child; where it has ended, raise the error it said."""
+        try:
+            self._pipe.send(request)
+        except (BrokenPipeError, EOFError):
+            raise OSError(*self._said_error()) from None
+
+    def _said_error(self) -> tuple:
+        """Return the error the ended child said, as OSError arguments."""
+        while True:
+            try:
+                kind, value = self._pipe.recv()
+            except (EOFError, OSError):
+                return ('the writer process ended',)
+            if kind == 'error':
+                return value
 
     def _free_slab(self) -> int:
         """Return the next slab, once the child has written what it held."""
         slab = self._next
         while self._busy[slab]:
-            kind, written = self._pipe.recv()
+            try:
+                kind, written = self._pipe.recv()
+            except EOFError:
+                raise OSError('the writer process ended') from None
             if kind == 'error':
-                raise OSError(f'writing the output bag failed: {written}')
+                raise OSError(*written)
             self._busy[written] = False
         self._next = (slab + 1) % SLABS
         return slab
@@ -200,14 +233,14 @@ class ProcessWriter:
                 if kind != 'written':
                     error = value
                     break
-        except (EOFError, OSError) as failure:
-            error = f'the writer process ended: {failure}'
+        except (EOFError, OSError):
+            error = self._said_error()
         self._process.join()
         for slab in self._slabs:
             slab.close()
             slab.unlink()
         if error is not None:
-            raise OSError(f'writing the output bag failed: {error}')
+            raise OSError(*error)
 
 
 def _serve(pipe, path: Path, storage_plugin, slabs: list) -> None:
@@ -239,8 +272,11 @@ def _serve(pipe, path: Path, storage_plugin, slabs: list) -> None:
                 break
         writer.close()
         pipe.send(('closed', None))
+    except OSError as failure:
+        pipe.send(('error', (failure.errno, failure.strerror) if failure.errno else (
+            str(failure),)))
     except Exception as failure:  # noqa: B902 - the parent says it in one line
-        pipe.send(('error', f'{type(failure).__name__}: {failure}'))
+        pipe.send(('error', (f'{type(failure).__name__}: {failure}',)))
 
 
 def marked_writer(path: Path, storage_plugin) -> BagWriter:

@@ -248,7 +248,7 @@ def write_png(record: RunTally, path: Path) -> None:
     axes[-1].legend(loc='upper right', fontsize='small')
     axes[-1].set_xlabel('time [s]')
     figure.tight_layout()
-    figure.savefig(path, dpi=DPI)
+    figure.savefig(path, dpi=DPI, format='png')
     plt.close(figure)
 
 

@@ -15,7 +15,7 @@ from wbk_ros.bag.input.messages import BagDamage, BagError, BagMessage
 from wbk_ros.bag.input.order import in_stamp_order
 from wbk_ros.bag.input.read_ahead import read_ahead
 from wbk_ros.bag.input.reader import open_bag
-from wbk_ros.bag.output.paths import OutputPaths, PathRefused
+from wbk_ros.bag.output.paths import OutputFailed, OutputPaths, PathRefused
 from wbk_ros.bag.output.sink import BagSink
 from wbk_ros.bag.output.tf import LATCHED, TF_TYPE, TransformWriter
 from wbk_ros.bag.output.writers import bag_writer
@@ -68,7 +68,8 @@ class BagRun:
         self._next_tick: Optional[int] = None
         """Log time of the next publish_rate tick."""
         self.tally = (report.RunTally(config.contact_frames, config.slip_threshold,
-                                      config.contact_model.rows, options.csv,
+                                      config.contact_model.rows,
+                                      paths.staged_file(options.csv) if options.csv else None,
                                       config.odom_timeout)
                       if options.report or options.csv or options.tally else None)
         self.events = RunEvents(self.tally, config.contact_model.rows)
@@ -177,10 +178,14 @@ class BagRun:
                                     'a message that is not whole CDR of its type')
                 if failures.get('internal_error'):
                     raise Refused(f'{self.log.last_error}; no output written')
+                if events.write_failure is not None:
+                    raise OutputFailed(self.options.csv, events.write_failure)
                 if progress is not None:
                     progress.update(message)
         except BagDamage as damage:
             return damage
+        except OSError as error:
+            raise OutputFailed(self.options.output, error) from None
         finally:
             if progress is not None:
                 progress.close()
@@ -286,10 +291,16 @@ class BagRun:
         return progress_bar(self.bag, {*self.topics.values(), *self.wrenches})
 
     def abandon(self) -> None:
-        """Drop the staged output: the run ends without one."""
-        self.writer.close()
+        """Drop the staged output: the run ends without one, whatever failed on the way."""
+        try:
+            self.writer.close()
+        except OSError:
+            pass  # the output is dropped: why it could not be finished was said
         if self.tally is not None:
-            self.tally.discard()
+            try:
+                self.tally.discard()
+            except OSError:
+                pass
         self.paths.abandon()
 
     def finish(self) -> Optional[str]:
@@ -298,13 +309,23 @@ class BagRun:
 
         Return why nothing was written where a non-empty bag gave no update, else None.
         """
-        self.sink.flush()
-        self.writer.close()
+        try:
+            self.sink.flush()
+            self.writer.close()
+        except OSError as error:
+            raise OutputFailed(self.options.output, error) from None
+        if self.tally is not None:
+            try:
+                self.tally.close()
+            except OSError as error:
+                raise OutputFailed(self.options.csv, error) from None
+            if self.options.report:
+                try:
+                    report.write_png(self.tally, self.paths.staged_file(self.options.report))
+                except OSError as error:
+                    raise OutputFailed(self.options.report, error) from None
         self.paths.commit()
         if self.tally is not None:
-            self.tally.close()
-            if self.options.report:
-                report.write_png(self.tally, self.options.report)
             if not self.options.quiet:
                 for line in report.summary_lines(self.tally):
                     print(line)
@@ -338,13 +359,13 @@ def run_one(options: RunSettings) -> tuple:
         return EXIT_DAMAGED, f'{damage}; no output written', None
     try:
         damage = run.process()
-    except Refused as error:
+        nothing = run.finish()
+    except (Refused, OutputFailed) as error:
         run.abandon()
         return EXIT_REFUSED, str(error), run
     except BaseException:
         run.abandon()
         raise
-    nothing = run.finish()
     if damage is not None:
         return EXIT_DAMAGED, damage.said(), run
     if nothing is not None:

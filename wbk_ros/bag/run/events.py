@@ -26,6 +26,8 @@ class RunEvents(ProcessorListener):
         """A message was refused as malformed: in a bag that is damage (rmw wrote whole CDR)."""
         self.has_mass = True
         """The model in use has mass: its CoM is a number."""
+        self.write_failure: Optional[OSError] = None
+        """Why the CSV could not be written (a full disk); its rows stop there."""
 
     def on_model(self, model: RobotModel) -> None:
         """Note whether the new model has a CoM."""
@@ -35,10 +37,13 @@ class RunEvents(ProcessorListener):
         """Count the update; keep its numbers for the report when it had velocities."""
         self.updates += 1
         k = result.kinematics
-        if self.tally is not None and k.has_velocity:
+        if self.tally is not None and k.has_velocity and self.write_failure is None:
             com, com_velocity = (k.com(), k.com_velocity()) if self.has_mass else (None, None)
-            self.tally.add(result.received_ns, k.contact_residual().reshape(-1, self.rows),
-                           com, com_velocity, result.contact_states)
+            try:
+                self.tally.add(result.received_ns, k.contact_residual().reshape(-1, self.rows),
+                               com, com_velocity, result.contact_states)
+            except OSError as error:
+                self.write_failure = error
 
     def on_rejection(self, reason: str, text: str) -> None:
         """Count the refusal; a malformed message is damage."""
