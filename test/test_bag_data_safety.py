@@ -116,3 +116,23 @@ def test_a_full_disk_is_one_line_and_leaves_nothing_behind(
     assert err.startswith(f'wbk_bag: cannot write {small_disk}') and err.endswith(
         'No space left on device'), err
     assert list(small_disk.iterdir()) == [] and not (tmp_path / 'out').exists()
+
+
+def test_resume_runs_a_failed_bag_again_and_keeps_a_refused_one(tmp_path, capsys):
+    import json
+    model, urdf = RobotModel.from_file(robot_urdf(TALOS)), robot_urdf(TALOS).read_text()
+    write_bag(tmp_path / 'fleet' / 'monday', motion(model, 20), urdf=urdf)
+    write_bag(tmp_path / 'fleet' / 'tuesday', motion(model, 20), urdf=urdf)
+    write_bag(tmp_path / 'fleet' / 'no_urdf', motion(model, 20))
+    out = tmp_path / 'out'
+    assert run(tmp_path / 'fleet', '-o', out) == 1
+    failed = out / 'monday' / 'summary.json'
+    row = json.loads(failed.read_text())
+    failed.write_text(json.dumps({**row, 'exit': 1, 'said': 'failed: KeyError: Line2D:kwdoc'}))
+    kept = (out / 'no_urdf' / 'summary.json').read_text()
+    capsys.readouterr()
+    assert run(tmp_path / 'fleet', '-o', out, '--resume') == 1, 'the refused bag stays refused'
+    lines = capsys.readouterr().out.splitlines()
+    assert [line.split(':')[0] for line in lines if 'done before' not in line] == ['monday']
+    assert json.loads(failed.read_text())['exit'] == 0
+    assert (out / 'no_urdf' / 'summary.json').read_text() == kept

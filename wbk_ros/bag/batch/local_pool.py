@@ -1,12 +1,17 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""A batch on this machine: one process per bag, `--jobs` at once."""
+"""
+A batch on this machine: one process per bag, `--jobs` at once.
+
+Ctrl-C reaches the workers with the parent (one process group): each abandons its bag, leaving
+nothing under a final name, no queued bag starts, and the batch ends with the interrupt.
+"""
 
 from concurrent.futures import as_completed, ProcessPoolExecutor
 import multiprocessing
 from typing import Iterator
 
-from wbk_ros.bag.batch.tasks import run_bag
+from wbk_ros.bag.batch.tasks import FAILED, run_bag
 from wbk_ros.bag.report import fleet
 
 
@@ -19,10 +24,14 @@ def run_local(tasks: list, jobs: int) -> Iterator[tuple]:
     context = multiprocessing.get_context('fork')
     with ProcessPoolExecutor(max_workers=min(jobs, len(tasks)), mp_context=context) as pool:
         futures = {pool.submit(run_bag, task): task for task in tasks}
-        for future in as_completed(futures):
-            task = futures[future]
-            try:
-                yield task, future.result()
-            except Exception as error:  # noqa: B902 - a worker that died is its bag's row
-                yield task, fleet.failed_row(task.name, task.source, f'{type(error).__name__}: '
-                                             f'{error}')
+        try:
+            for future in as_completed(futures):
+                task = futures[future]
+                try:
+                    yield task, future.result()
+                except Exception as error:  # noqa: B902 - a worker that died is its bag's row
+                    yield task, fleet.failed_row(task.name, task.source,
+                                                 f'{FAILED}{type(error).__name__}: {error}')
+        except KeyboardInterrupt:
+            pool.shutdown(wait=True, cancel_futures=True)
+            raise

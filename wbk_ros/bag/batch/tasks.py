@@ -19,9 +19,12 @@ from wbk_ros.bag.output.paths import overlaps
 from wbk_ros.bag.report import fleet
 from wbk_ros.bag.run.driver import EXIT_REFUSED, run_one
 from wbk_ros.bag.run.settings import RunSettings
+from wbk_ros.pipeline.ingest.interrupts import interrupted
 
 IN_BAG_FOLDER = Path('<in the bag folder>')
 """--report or --csv without a FILE: in a batch, each bag's goes in its folder."""
+FAILED = 'failed: '
+"""How the row of a bag whose run raised begins what it said: --resume runs it again."""
 BAG_NAME, REPORT_NAME, CSV_NAME, DONE_NAME = 'bag', 'report.png', 'updates.csv', 'summary.json'
 """What a bag's folder holds: the output bag, its report and CSV, its summary row."""
 
@@ -118,7 +121,9 @@ def run_bag(task: BagTask) -> dict:
     try:
         code, line, run = run_one(options)
     except Exception as error:  # noqa: B902 - one bag's failure is its row; the batch goes on
-        code, line, run = EXIT_REFUSED, f'failed: {type(error).__name__}: {error}', None
+        if interrupted():
+            raise KeyboardInterrupt from None
+        code, line, run = EXIT_REFUSED, f'{FAILED}{type(error).__name__}: {error}', None
     row = fleet.summary_row(task.name, task.source, code, line, run,
                             time.perf_counter() - started)
     staged = done.with_suffix('.json.part')
@@ -128,8 +133,14 @@ def run_bag(task: BagTask) -> dict:
 
 
 def completed(task: BagTask) -> dict:
-    """Return the row a previous run left for the bag, or {} if its outputs are not complete."""
+    """
+    Return the row a previous run left for the bag, or {} where it is to run again.
+
+    Run again: a bag without its row (interrupted, killed) or one that failed (an error, not
+    the bag's own refusal or damage).
+    """
     try:
-        return json.loads((Path(task.folder) / DONE_NAME).read_text())
+        row = json.loads((Path(task.folder) / DONE_NAME).read_text())
     except (OSError, ValueError):
         return {}
+    return {} if str(row.get('said', '')).startswith(FAILED) else row
