@@ -13,6 +13,7 @@ from typing import Iterator
 
 from wbk_ros.bag.batch.tasks import FAILED, run_bag
 from wbk_ros.bag.report import fleet
+from wbk_ros.bag.report.plotting import pyplot
 
 
 def run_local(tasks: list, jobs: int) -> Iterator[tuple]:
@@ -21,6 +22,7 @@ def run_local(tasks: list, jobs: int) -> Iterator[tuple]:
         for task in tasks:
             yield task, run_bag(task)
         return
+    pyplot()  # the workers' reports and the fleet summary plot: imported once, before forking
     context = multiprocessing.get_context('fork')
     with ProcessPoolExecutor(max_workers=min(jobs, len(tasks)), mp_context=context) as pool:
         futures = {pool.submit(run_bag, task): task for task in tasks}

@@ -14,6 +14,8 @@ import math
 from pathlib import Path
 from typing import Optional
 
+from wbk_ros.bag.report.plotting import pyplot
+
 PANEL_INCHES = (10.0, 3.0)
 DPI = 100
 
@@ -111,13 +113,11 @@ def _number(value: Optional[float]) -> str:
 
 def write_png(rows: list, path: Path) -> None:
     """Plot slip events per bag and contact, and each bag's worst stance slip."""
-    import matplotlib
-    matplotlib.use('Agg')
-    from matplotlib import pyplot
     from matplotlib.ticker import MaxNLocator
+    plt = pyplot()
     _, frames = columns(rows)
     names = [row['bag'] for row in rows]
-    figure, (events, worst) = pyplot.subplots(
+    figure, (events, worst) = plt.subplots(
         2, 1, figsize=(PANEL_INCHES[0], 2 * PANEL_INCHES[1]), sharex=True)
     width = 0.8 / max(len(frames), 1)
     for k, frame in enumerate(frames):
@@ -142,4 +142,4 @@ def write_png(rows: list, path: Path) -> None:
                      '(red: damaged or refused)')
     figure.tight_layout()
     figure.savefig(path, dpi=DPI)
-    pyplot.close(figure)
+    plt.close(figure)

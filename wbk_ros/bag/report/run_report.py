@@ -17,6 +17,7 @@ from typing import Optional, Sequence
 
 import numpy as np
 
+from wbk_ros.bag.report.plotting import pyplot
 from wbk_ros.core.contacts import IN_CONTACT
 
 PANEL_INCHES = (10.0, 2.2)
@@ -220,9 +221,7 @@ def write_png(record: RunTally, path: Path) -> None:
     Each pixel column shows the range of its updates; buckets where a contact was not in
     contact (or unknown) are shaded grey; gaps stay empty.
     """
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     panels = panel_count(record.contact_frames)
     figure, axes = plt.subplots(panels, 1, sharex=True, dpi=DPI, figsize=(
