@@ -26,6 +26,19 @@ def se3(transform) -> pin.SE3:
     return pin.XYZQUATToSE3(np.array([t.x, t.y, t.z, r.x, r.y, r.z, r.w]))
 
 
+def assert_tree_gives(edges: dict, names: list, published: PoseArray) -> None:
+    """Require each link's chain of transforms up to `odom` to compose to its published pose."""
+    for name, pose in zip(names, published.poses):
+        chain, frame = pin.SE3.Identity(), name
+        while frame in edges:
+            parent, transform = edges[frame]
+            chain, frame = transform * chain, parent
+        assert frame == 'odom', (name, frame)
+        p, o = pose.position, pose.orientation
+        expected = pin.XYZQUATToSE3(np.array([p.x, p.y, p.z, o.x, o.y, o.z, o.w]))
+        assert np.allclose(chain.homogeneous, expected.homogeneous, atol=1e-12), name
+
+
 def test_tf_composes_to_the_published_link_poses(tmp_path):
     bag = write_bag(tmp_path / 'in', motion(MODEL, 300), urdf=URDF)
     assert run(bag, '-o', tmp_path / 'out', '--tf', '30', '--no-copy-inputs') == 0
@@ -45,15 +58,7 @@ def test_tf_composes_to_the_published_link_poses(tmp_path):
         published = deserialize_message(poses[log_ns], PoseArray)
         assert (stamp.sec, stamp.nanosec) == (published.header.stamp.sec,
                                               published.header.stamp.nanosec)
-        for name, pose in zip(names, published.poses):
-            chain, frame = pin.SE3.Identity(), name
-            while frame in edges:
-                parent, transform = edges[frame]
-                chain, frame = transform * chain, parent
-            assert frame == 'odom', (name, frame)
-            p, o = pose.position, pose.orientation
-            expected = pin.XYZQUATToSE3(np.array([p.x, p.y, p.z, o.x, o.y, o.z, o.w]))
-            assert np.allclose(chain.homogeneous, expected.homogeneous, atol=1e-12), name
+        assert_tree_gives(edges, names, published)
 
 
 def test_tf_static_is_offered_latched_and_tf_can_be_turned_off(tmp_path):
@@ -135,12 +140,4 @@ def test_a_base_frame_that_is_not_the_root_gives_one_tree_from_the_world(tmp_pat
         assert len(children) == len(set(children)), 'every frame has one parent'
         edges = {t.child_frame_id: (t.header.frame_id, se3(t.transform)) for t in transforms}
         published = deserialize_message(poses[log_ns], PoseArray)
-        for name, pose in zip(names, published.poses):
-            chain, frame = pin.SE3.Identity(), name
-            while frame in edges:
-                parent, transform = edges[frame]
-                chain, frame = transform * chain, parent
-            assert frame == 'odom', (name, frame)
-            p, o = pose.position, pose.orientation
-            expected = pin.XYZQUATToSE3(np.array([p.x, p.y, p.z, o.x, o.y, o.z, o.w]))
-            assert np.allclose(chain.homogeneous, expected.homogeneous, atol=1e-12), name
+        assert_tree_gives(edges, names, published)
