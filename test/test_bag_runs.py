@@ -2,6 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """What a wbk_bag run tells its user: the summary, silent failures, diagnostics, detection."""
 import math
+from pathlib import Path
 
 from diagnostic_msgs.msg import DiagnosticArray
 import pytest
@@ -135,23 +136,30 @@ def test_an_unknown_contact_frame_is_refused_in_exactly_one_line(tmp_path, capsy
     assert len(lines(capsys)) == 1
 
 
-def test_copy_all_puts_every_input_topic_into_the_output(tmp_path):
+def with_extra_topic(bag: Path, messages: list, topic: str, kind: str, data: bytes,
+                     every: int) -> Path:
+    """Write the motion's messages, and `data` on `topic` beside every `every`-th of them."""
     from rosbags.rosbag2 import StoragePlugin, Writer
-    from sensor_msgs.msg import Image
     from wbk_ros.bag.output.sink import TYPESTORE
+    kinds = {'/odom': 'nav_msgs/msg/Odometry', '/joint_states': 'sensor_msgs/msg/JointState',
+             topic: kind}
+    with Writer(bag, version=Writer.VERSION_LATEST, storage_plugin=StoragePlugin.MCAP) as writer:
+        connections = {name: writer.add_connection(name, msgtype, typestore=TYPESTORE)
+                       for name, msgtype in kinds.items()}
+        for n, (log_ns, name, payload) in enumerate(messages):
+            writer.write(connections[name], log_ns, payload)
+            if n % every == 0:
+                writer.write(connections[topic], log_ns, data)
+    return bag
+
+
+def test_copy_all_puts_every_input_topic_into_the_output(tmp_path):
+    from sensor_msgs.msg import Image
     messages = motion(TALOS_MODEL, 20)
     image = serialize_message(Image(height=2, width=3, encoding='mono8', step=3,
                                     data=bytes(range(6))))
-    bag = tmp_path / 'in'
-    with Writer(bag, version=Writer.VERSION_LATEST, storage_plugin=StoragePlugin.MCAP) as writer:
-        kinds = {'/odom': 'nav_msgs/msg/Odometry', '/joint_states': 'sensor_msgs/msg/JointState',
-                 '/camera/image': 'sensor_msgs/msg/Image'}
-        connections = {topic: writer.add_connection(topic, kind, typestore=TYPESTORE)
-                       for topic, kind in kinds.items()}
-        for n, (log_ns, topic, data) in enumerate(messages):
-            writer.write(connections[topic], log_ns, data)
-            if n % 10 == 0:
-                writer.write(connections['/camera/image'], log_ns, image)
+    bag = with_extra_topic(tmp_path / 'in', messages, '/camera/image', 'sensor_msgs/msg/Image',
+                           image, every=10)
     assert wbk(bag, '-o', tmp_path / 'plain', '--urdf', robot_urdf(TALOS), '--quiet') == 0
     assert '/camera/image' not in read_bag(tmp_path / 'plain')
     assert wbk(bag, '-o', tmp_path / 'out', '--urdf', robot_urdf(TALOS), '--copy-all',
@@ -181,7 +189,6 @@ def test_a_bag_without_a_summary_gets_a_progress_bar_by_bytes(tmp_path, monkeypa
 
 def test_copy_all_with_tf_writes_one_tf_tree_and_says_the_input_one_is_left_out(
         tmp_path, capsys):
-    from rosbags.rosbag2 import StoragePlugin, Writer
     from wbk_ros.bag.output.sink import TYPESTORE
     messages = motion(TALOS_MODEL, 100)
     types = TYPESTORE.types
@@ -192,16 +199,8 @@ def test_copy_all_with_tf_writes_one_tf_tree_and_says_the_input_one_is_left_out(
             types['geometry_msgs/msg/Quaternion'](0.0, 0.0, 0.0, 1.0)))
     recorded = bytes(TYPESTORE.serialize_cdr(types['tf2_msgs/msg/TFMessage']([theirs]),
                                              'tf2_msgs/msg/TFMessage'))
-    bag = tmp_path / 'in'
-    with Writer(bag, version=Writer.VERSION_LATEST, storage_plugin=StoragePlugin.MCAP) as writer:
-        kinds = {'/odom': 'nav_msgs/msg/Odometry', '/joint_states': 'sensor_msgs/msg/JointState',
-                 '/tf': 'tf2_msgs/msg/TFMessage'}
-        connections = {topic: writer.add_connection(topic, kind, typestore=TYPESTORE)
-                       for topic, kind in kinds.items()}
-        for n, (log_ns, topic, data) in enumerate(messages):
-            writer.write(connections[topic], log_ns, data)
-            if n % 4 == 0:
-                writer.write(connections['/tf'], log_ns, recorded)
+    bag = with_extra_topic(tmp_path / 'in', messages, '/tf', 'tf2_msgs/msg/TFMessage', recorded,
+                           every=4)
     assert wbk(bag, '-o', tmp_path / 'computed', '--urdf', robot_urdf(TALOS), '--quiet') == 0
     capsys.readouterr()
     assert wbk(bag, '-o', tmp_path / 'out', '--urdf', robot_urdf(TALOS), '--copy-all') == 0
