@@ -1,6 +1,6 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The core and the demo gait never import rclpy; wire, pipeline and bag never rclpy.node."""
+"""Core, estimation and demo gait never import rclpy; wire, pipeline and bag never rclpy.node."""
 import subprocess
 import sys
 
@@ -14,7 +14,7 @@ class Block:
         if name == "rclpy" or name.startswith("rclpy."):
             raise ImportError("rclpy is blocked in this test")
 sys.meta_path.insert(0, Block())
-import wbk_ros.core, wbk_ros.demo.gait
+import wbk_ros.core, wbk_ros.demo.gait, wbk_ros.estimation.invariant_ekf
 from wbk_ros.core import RobotModel, RobotState, WholeBodyKinematics
 model = RobotModel.from_file("config/demo_humanoid.urdf")
 WholeBodyKinematics(model).update(RobotState(model).q)
