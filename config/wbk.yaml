@@ -24,3 +24,13 @@ wbk:
     publish_drift: false
     publish_momentum: false
     markers_rate: 30.0
+    base_source: odometry
+    use_imu_orientation: false
+    imu_gyro_noise: 0.0003
+    imu_accel_noise: 0.002
+    imu_gyro_bias_walk: 0.00002
+    imu_accel_bias_walk: 0.0003
+    joint_velocity: auto
+    joint_velocity_cutoff: 30.0
+    joint_position_noise: 0.001
+    joint_velocity_noise: 0.05

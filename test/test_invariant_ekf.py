@@ -192,3 +192,28 @@ def test_yaw_covariance_grows_while_roll_and_pitch_settle():
     assert yaw[-1] > 10 * yaw[len(yaw) // 10] > 0
     assert np.all(np.diff(yaw[len(yaw) // 10:]) > -1e-15)
     assert ekf.covariance[0, 0] < FilterNoise().initial_tilt ** 2
+
+
+def test_odometry_covariances_are_those_of_the_sampled_errors():
+    """Monte Carlo: errors drawn from P map onto the frame's pose and twist as T P T^T says."""
+    from wbk_ros.estimation.frame_odometry import frame_odometry
+    estimate = a_filter(contacts=2, seed=5)
+    estimate.covariance *= 1e-4
+    imu_M_base = pin.SE3(pin.exp3(np.array([0.1, -0.2, 0.3])), np.array([0.05, -0.1, 0.2]))
+    gyro = np.array([0.3, -0.2, 0.5])
+    nominal = frame_odometry(estimate, gyro, imu_M_base, 0.0)
+    rng = np.random.default_rng(0)
+    samples = rng.multivariate_normal(np.zeros(estimate.dimension), estimate.covariance, 4000)
+    pose_errors, twist_errors = [], []
+    for error in samples:
+        truth = perturbed(estimate, error)
+        odometry = frame_odometry(truth, gyro, imu_M_base, 0.0)
+        nominal_rotation = pin.Quaternion(*nominal.pose[[6, 3, 4, 5]]).matrix()
+        true_rotation = pin.Quaternion(*odometry.pose[[6, 3, 4, 5]]).matrix()
+        pose_errors.append(np.concatenate([nominal.pose[:3] - odometry.pose[:3],
+                                           pin.log3(nominal_rotation.dot(true_rotation.T))]))
+        twist_errors.append(nominal.twist - odometry.twist)
+    assert np.allclose(np.cov(np.array(pose_errors).T), nominal.pose_covariance,
+                       atol=0.1 * np.abs(nominal.pose_covariance).max())
+    assert np.allclose(np.cov(np.array(twist_errors).T), nominal.twist_covariance,
+                       atol=0.1 * np.abs(nominal.twist_covariance).max())

@@ -25,6 +25,12 @@ class StateError(WbkError):
     reason = 'invalid'
 
 
+class UnusableFrameError(StateError):
+    """A message's frame is not one the model can use: unknown, or moved by a joint."""
+
+    reason = 'unusable_frame'
+
+
 class LengthMismatchError(StateError):
     """Names and values of a joint message differ in length."""
 

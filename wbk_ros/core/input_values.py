@@ -1,11 +1,14 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""What an input value must be: finite, within MAX_MAGNITUDE, a quaternion of unit norm."""
+"""What an input value must be: finite, within MAX_MAGNITUDE, a quaternion of unit norm, sized."""
 
 import math
 from typing import Sequence
 
+import numpy as np
+
 from wbk_ros.core.errors import (
+    LengthMismatchError,
     NonFiniteError,
     NonUnitQuaternionError,
     OutOfRangeError,
@@ -47,3 +50,32 @@ def unit_quaternion(x: float, y: float, z: float, w: float) -> tuple:
     if abs(norm - 1.0) >= QUATERNION_NORM_TOLERANCE:
         raise NonUnitQuaternionError(f'orientation quaternion has norm {norm:.6g}, not 1')
     return x / norm, y / norm, z / norm, w / norm
+
+
+def flat_values(values: Sequence[float], size: int, what: str) -> Sequence[float]:
+    """Return a message array as a flat sequence, () if absent; refuse a wrong length."""
+    if len(values) == 0:
+        return ()
+    if isinstance(values, np.ndarray):
+        if values.ndim != 1:
+            raise LengthMismatchError(f'joint {what} values must be a flat sequence')
+        values = values.tolist()
+    if len(values) != size:
+        raise LengthMismatchError(f'{len(values)} {what} values for {size} joint names')
+    return values
+
+
+def merge_joints(positions: Sequence[float], velocities: Sequence[float], maps: tuple,
+                 q: np.ndarray, v: np.ndarray) -> int:
+    """Do what `_merge.joints` does, with numpy: 1 (nothing written) if a value is refused."""
+    if not (within(positions) and within(velocities)):
+        return 1
+    scalar_from, scalar_to, cos_from, cos_to, v_from, v_to = maps
+    if len(positions):
+        values = np.asarray(positions, dtype=float)
+        q[scalar_to] = values[scalar_from]
+        q[cos_to] = np.cos(values[cos_from])
+        q[cos_to + 1] = np.sin(values[cos_from])
+    if len(velocities):
+        v[v_to] = np.asarray(velocities, dtype=float)[v_from]
+    return 0

@@ -7,7 +7,7 @@ Each message's values are checked and written in one compiled call (`_merge.c`);
 helper was not built (a source tree imported as it is) numpy does the same.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 import functools
 from typing import Callable, Optional, Sequence
 
@@ -21,7 +21,14 @@ from wbk_ros.core.errors import (
     NoKnownJointsError,
 )
 from wbk_ros.core.input_values import (
-    check_values, MAX_MAGNITUDE, QUATERNION_NORM_TOLERANCE, unit_quaternion, within, ZERO_NORM)
+    check_values,
+    flat_values,
+    MAX_MAGNITUDE,
+    merge_joints,
+    QUATERNION_NORM_TOLERANCE,
+    unit_quaternion,
+    ZERO_NORM,
+)
 from wbk_ros.core.model import JointKind, RobotModel
 
 try:
@@ -41,6 +48,8 @@ class JointUpdate:
     """Names that are not joints of the model (ignored)."""
     mimic: tuple
     """Names of mimic joints (ignored: they follow their leader)."""
+    slots: object = field(default=(), compare=False)
+    """The model's joints the message set (slot index or slice): where estimates go."""
 
 
 Index = 'slice | np.ndarray'
@@ -212,6 +221,17 @@ class RobotState:
             self.twist_covariance = covariance
         self.base_known = True
 
+    def set_root(self, pose: np.ndarray, twist: np.ndarray, twist_covariance: np.ndarray) -> None:
+        """
+        Set the root joint's pose [x y z qx qy qz qw] in the world and twist in the root frame.
+
+        For a base estimated here (already checked): no conversion from `base_frame`.
+        """
+        self.q[0:7] = pose
+        self.v[0:6] = twist
+        self.twist_covariance = twist_covariance
+        self.base_known = True
+
     def base_taker(self, layout: tuple) -> Optional[Callable]:
         """
         Return take(data) for base odometry laid out as `layout` says, or None.
@@ -258,13 +278,13 @@ class RobotState:
             raise NoKnownJointsError(
                 f'none of the {layout.size} joint names is a joint of model "{self.model.name}"',
                 layout.update.unknown)
-        pos = _flat(positions, layout.size, 'position')
-        vel = _flat(velocities, layout.size, 'velocity')
+        pos = flat_values(positions, layout.size, 'position')
+        vel = flat_values(velocities, layout.size, 'velocity')
         if efforts is not None:
-            efforts = _flat(efforts, layout.size, 'effort')
+            efforts = flat_values(efforts, layout.size, 'effort')
             check_values(efforts, 'joint effort')
         if (_merge.joints(pos, vel, *layout.maps, self.q, self.v, MAX_MAGNITUDE)
-                if _merge is not None else _merge_joints(pos, vel, layout.maps, self.q, self.v)):
+                if _merge is not None else merge_joints(pos, vel, layout.maps, self.q, self.v)):
             check_values(pos, 'joint position')
             check_values(vel, 'joint velocity')
         if efforts is not None:
@@ -280,6 +300,11 @@ class RobotState:
             self._velocity_known[layout.slots] = False
             self._velocities_complete = False
         return layout.update
+
+    def velocities_estimated(self, slots) -> None:
+        """Count the velocities of the joints `slots` known: an estimate was written into v."""
+        self._velocity_known[slots] = True
+        self._velocities_complete = bool(np.logical_and.reduce(self._velocity_known))
 
     def repeat_taker(self, names: tuple, layout: tuple) -> Optional[Callable]:
         """
@@ -348,8 +373,9 @@ class RobotState:
             slot_ids.append(self._slot_index[name])
         maps = tuple(np.array(indices, dtype=np.intp)
                      for indices in (scalar_from, scalar_to, cos_from, cos_to, v_from, v_to))
-        return _NameLayout(len(names), maps, _index(slot_ids), bool(slot_ids),
-                           JointUpdate(tuple(unknown), tuple(mimic)))
+        slots = _index(slot_ids)
+        return _NameLayout(len(names), maps, slots, bool(slot_ids),
+                           JointUpdate(tuple(unknown), tuple(mimic), slots))
 
 
 def _index(positions: list) -> Index:
@@ -357,32 +383,3 @@ def _index(positions: list) -> Index:
     if positions and positions == list(range(positions[0], positions[0] + len(positions))):
         return slice(positions[0], positions[0] + len(positions))
     return np.array(positions, dtype=np.intp)
-
-
-def _flat(values: Sequence[float], size: int, what: str) -> Sequence[float]:
-    """Return a message array as a flat sequence, () if absent; refuse a wrong length."""
-    if len(values) == 0:
-        return ()
-    if isinstance(values, np.ndarray):
-        if values.ndim != 1:
-            raise LengthMismatchError(f'joint {what} values must be a flat sequence')
-        values = values.tolist()
-    if len(values) != size:
-        raise LengthMismatchError(f'{len(values)} {what} values for {size} joint names')
-    return values
-
-
-def _merge_joints(positions: Sequence[float], velocities: Sequence[float], maps: tuple,
-                  q: np.ndarray, v: np.ndarray) -> int:
-    """Do what `_merge.joints` does, with numpy: 1 (nothing written) if a value is refused."""
-    if not (within(positions) and within(velocities)):
-        return 1
-    scalar_from, scalar_to, cos_from, cos_to, v_from, v_to = maps
-    if len(positions):
-        values = np.asarray(positions, dtype=float)
-        q[scalar_to] = values[scalar_from]
-        q[cos_to] = np.cos(values[cos_from])
-        q[cos_to + 1] = np.sin(values[cos_from])
-    if len(velocities):
-        v[v_to] = np.asarray(velocities, dtype=float)[v_from]
-    return 0

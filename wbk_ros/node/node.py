@@ -13,7 +13,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import QoSRequestedIncompatibleQoSInfo, SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.qos import QoSPolicyKind
-from sensor_msgs.msg import JointState
+from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import String
 
 from wbk_ros.core import ConfigError, ContactDetection, FrameError, ModelError
@@ -60,6 +60,8 @@ class WbkNode(Node):
         self._wrench_subscriptions: dict = {}
         """Contact frame -> its wrench subscription, under wrench detection."""
         self._subscribe_wrenches()
+        self._imu_subscription = None
+        self._subscribe_imu()
         self._load_model_at_start_up()
         self.add_pre_set_parameters_callback(self._normalize_parameters)
         self.add_on_set_parameters_callback(self._check_parameters)
@@ -106,6 +108,15 @@ class WbkNode(Node):
             self._wrench_subscriptions[frame] = self._subscribe_input(
                 WrenchStamped, wrench_topic(frame),
                 functools.partial(self.processor.on_wrench, frame))
+
+    def _subscribe_imu(self) -> None:
+        """Subscribe `imu` under base_source imu, and only then."""
+        wanted = self.config.base_source == 'imu'
+        if wanted and self._imu_subscription is None:
+            self._imu_subscription = self._subscribe_input(Imu, 'imu', self.processor.on_imu)
+        elif not wanted and self._imu_subscription is not None:
+            self.destroy_subscription(self._imu_subscription)
+            self._imu_subscription = None
 
     def _on_joint_state_with_info(self, data: bytes, info: dict) -> None:
         self.processor.on_joint_state(data, time.monotonic_ns(),
@@ -235,6 +246,8 @@ class WbkNode(Node):
             self._set_rate_timer()
         if Rebuilds.WRENCH_INPUTS in rebuilds:
             self._subscribe_wrenches()
+        if Rebuilds.IMU_INPUT in rebuilds:
+            self._subscribe_imu()
 
     def _undo(self, before: Config, names: set) -> None:
         """Put the parameters in force before a change back: processor, stored values, inputs."""
@@ -247,3 +260,4 @@ class WbkNode(Node):
             self._undoing = False
         self._set_rate_timer()
         self._subscribe_wrenches()
+        self._subscribe_imu()

@@ -15,6 +15,7 @@ from geometry_msgs.msg import (
     TwistWithCovarianceStamped,
     Vector3Stamped,
 )
+from nav_msgs.msg import Odometry
 import numpy as np
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String, UInt8MultiArray
 import yaml
@@ -72,6 +73,19 @@ def fill_twist_with_covariance(msg: TwistWithCovarianceStamped, values: np.ndarr
     twist.linear.x, twist.linear.y, twist.linear.z = numbers[0:3]
     twist.angular.x, twist.angular.y, twist.angular.z = numbers[3:6]
     msg.twist.covariance = np.asarray(values[6:], dtype=float)
+
+
+def fill_odometry(msg: Odometry, values: np.ndarray) -> None:
+    """Write 85 numbers into an Odometry: pose (7), its covariance (36), twist (6), covariance."""
+    numbers = values.tolist()
+    pose, twist = msg.pose.pose, msg.twist.twist
+    pose.position.x, pose.position.y, pose.position.z = numbers[0:3]
+    (pose.orientation.x, pose.orientation.y, pose.orientation.z,
+     pose.orientation.w) = numbers[3:7]
+    msg.pose.covariance = np.asarray(values[7:43], dtype=float)
+    twist.linear.x, twist.linear.y, twist.linear.z = numbers[43:46]
+    twist.angular.x, twist.angular.y, twist.angular.z = numbers[46:49]
+    msg.twist.covariance = np.asarray(values[49:], dtype=float)
 
 
 def labelled_array(labels: Sequence[str], sizes: Sequence[int],

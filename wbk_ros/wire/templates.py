@@ -22,6 +22,7 @@ from geometry_msgs.msg import (
     TwistWithCovarianceStamped,
     Vector3Stamped,
 )
+from nav_msgs.msg import Odometry
 import numpy as np
 from rclpy.serialization import deserialize_message, serialize_message
 from std_msgs.msg import Float64MultiArray, UInt8MultiArray
@@ -49,6 +50,7 @@ LEADING_FIELDS = {
     Vector3Stamped: CdrWriter.header,
     TwistStamped: CdrWriter.header,
     TwistWithCovarianceStamped: CdrWriter.header,
+    Odometry: lambda writer, msg: (writer.header(msg), writer.string(msg.child_frame_id)),
     Float64MultiArray: _labelled_array_fields,
     UInt8MultiArray: _labelled_array_fields,
 }

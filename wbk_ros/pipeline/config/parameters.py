@@ -41,6 +41,10 @@ class Rebuilds(enum.Flag):
     """The node's publish_rate timer."""
     WRENCH_INPUTS = enum.auto()
     """The node's wrench subscriptions."""
+    BASE_FILTER = enum.auto()
+    """The filter that estimates the base from the IMU (it starts again)."""
+    IMU_INPUT = enum.auto()
+    """The node's IMU subscription."""
 
 
 class Quantity(NamedTuple):
@@ -67,6 +71,12 @@ of the joint states it follows."""
 DURATION, SPEED, FORCE = Quantity('duration', '[s]'), Quantity('speed', '[m/s]'), Quantity(
     'force', '[N]')
 RATE = Quantity('rate', '[Hz]', MAX_RATE)
+CUTOFF = Quantity('cutoff frequency', '[Hz]', MAX_RATE)
+
+
+def noise(unit: str) -> Quantity:
+    """Return the quantity of a noise parameter in `unit`."""
+    return Quantity('noise', unit)
 
 
 @dataclass(frozen=True)
@@ -151,6 +161,38 @@ SPECS = (
                   rebuilds=Rebuilds.OUTPUTS),
     ParameterSpec('markers_rate', Kind.DOUBLE, 30.0, 'RViz markers rate [Hz]; 0 = off',
                   rebuilds=Rebuilds.OUTPUTS, quantity=RATE),
+    ParameterSpec('base_source', Kind.STRING, 'odometry',
+                  'the base from "odometry" (the odom topic) or "imu" (estimated: imu + legs)',
+                  rebuilds=Rebuilds.BASE | Rebuilds.OUTPUTS | Rebuilds.BASE_FILTER
+                  | Rebuilds.IMU_INPUT, choices=('odometry', 'imu')),
+    ParameterSpec('use_imu_orientation', Kind.BOOL, False,
+                  "start the base filter from the IMU's orientation (else roll and pitch "
+                  'from gravity, yaw 0)', rebuilds=Rebuilds.BASE_FILTER),
+    ParameterSpec('imu_gyro_noise', Kind.DOUBLE, 3e-4,
+                  'gyro noise density [rad/s/sqrt(Hz)]', rebuilds=Rebuilds.BASE_FILTER,
+                  quantity=noise('[rad/s/sqrt(Hz)]')),
+    ParameterSpec('imu_accel_noise', Kind.DOUBLE, 2e-3,
+                  'accelerometer noise density [m/s^2/sqrt(Hz)]',
+                  rebuilds=Rebuilds.BASE_FILTER, quantity=noise('[m/s^2/sqrt(Hz)]')),
+    ParameterSpec('imu_gyro_bias_walk', Kind.DOUBLE, 2e-5,
+                  'gyro bias random walk [rad/s^2/sqrt(Hz)]', rebuilds=Rebuilds.BASE_FILTER,
+                  quantity=noise('[rad/s^2/sqrt(Hz)]')),
+    ParameterSpec('imu_accel_bias_walk', Kind.DOUBLE, 3e-4,
+                  'accelerometer bias random walk [m/s^3/sqrt(Hz)]',
+                  rebuilds=Rebuilds.BASE_FILTER, quantity=noise('[m/s^3/sqrt(Hz)]')),
+    ParameterSpec('joint_velocity', Kind.STRING, 'auto',
+                  'joint velocities "measured", "estimated" from positions, or "auto" '
+                  '(estimated where a message has none)', rebuilds=Rebuilds.OUTPUTS,
+                  choices=('measured', 'estimated', 'auto')),
+    ParameterSpec('joint_velocity_cutoff', Kind.DOUBLE, 30.0,
+                  'cutoff [Hz] of the low-pass on differenced joint positions',
+                  rebuilds=Rebuilds.OUTPUTS, quantity=CUTOFF),
+    ParameterSpec('joint_position_noise', Kind.DOUBLE, 1e-3,
+                  'joint position noise [rad or m] (kinematic covariances)',
+                  rebuilds=Rebuilds.OUTPUTS | Rebuilds.BASE_FILTER, quantity=noise('[rad or m]')),
+    ParameterSpec('joint_velocity_noise', Kind.DOUBLE, 0.05,
+                  'noise [rad/s or m/s] of measured joint velocities (leg odometry covariance)',
+                  rebuilds=Rebuilds.OUTPUTS, quantity=noise('[rad/s or m/s]')),
 )
 SPEC = {spec.name: spec for spec in SPECS}
 
@@ -194,6 +236,16 @@ class Config:
     publish_drift: bool
     publish_momentum: bool
     markers_rate: float
+    base_source: str
+    use_imu_orientation: bool
+    imu_gyro_noise: float
+    imu_accel_noise: float
+    imu_gyro_bias_walk: float
+    imu_accel_bias_walk: float
+    joint_velocity: str
+    joint_velocity_cutoff: float
+    joint_position_noise: float
+    joint_velocity_noise: float
 
 
 def coerce(name: str, value: Any) -> Any:
@@ -232,6 +284,12 @@ def config_from_values(values: Mapping[str, Any]) -> Config:
     if on and off and off >= on:
         raise ConfigError(f'parameter "contact_force_off" ({off:g} N) must be below '
                           f'"contact_force_on" ({on:g} N)')
+    if merged['base_source'] == 'imu' and not merged['floating_base']:
+        raise ConfigError('parameter "base_source": "imu" estimates a floating base; '
+                          'floating_base is false')
+    if merged['base_source'] == 'imu' and not merged['contact_frames']:
+        raise ConfigError('parameter "base_source": "imu" needs contact_frames (the stance '
+                          'legs correct the IMU)')
     merged['contact_model'] = parse_contact_model(merged['contact_model'])
     merged['contact_detection'] = parse_contact_detection(merged['contact_detection'])
     return Config(**merged)

@@ -10,6 +10,7 @@ from geometry_msgs.msg import (
     TwistWithCovarianceStamped,
     Vector3Stamped,
 )
+from nav_msgs.msg import Odometry
 import pinocchio as pin
 from rclpy.serialization import serialize_message
 from std_msgs.msg import UInt8MultiArray
@@ -84,6 +85,12 @@ class OutputEncoder:
         if config.markers_rate > 0:
             self.markers = MarkerOutput(sink, config.markers_rate, kinematics, self.with_com)
             self.optional_outputs.append(outputs.MARKERS)
+        self._send_odometry = None
+        if config.base_source == 'imu':
+            self._send_odometry = sink.add(outputs.ODOMETRY)
+            self.optional_outputs.append(outputs.ODOMETRY)
+        self._odometry_frames = self._odometry = None
+        """(world, base) frames the ~/odometry message is laid out for, and the message."""
         self._residual_values = self.residual.values.reshape(-1)
         self._world_frame: Optional[str] = None
         """The frame the stamped outputs are laid out for; set by the first update."""
@@ -148,6 +155,8 @@ class OutputEncoder:
                 self.controller.send(k, result.stamp, world_frame)
             if self.markers is not None and self.markers.due(result.received_ns):
                 self.markers.send(result, world_frame)
+            if self._send_odometry is not None and result.base_odometry is not None:
+                self._send_base_odometry(result, world_frame, base_frame)
         if self.with_leg_odometry:
             self._send_leg_odometry(result, base_frame)
 
@@ -161,6 +170,23 @@ class OutputEncoder:
         message.values[6:] = leg.covariance.reshape(-1)
         message.stamp(*result.stamp)
         self._send_leg(message.buffer)
+
+    def _send_base_odometry(self, result: UpdateResult, world_frame: str,
+                            base_frame: str) -> None:
+        """Send the estimated base as ~/odometry: pose in the world, twist in base_frame."""
+        if self._odometry_frames != (world_frame, base_frame):
+            prototype = Odometry(child_frame_id=base_frame)
+            prototype.header.frame_id = world_frame
+            self._odometry = SerializedMessage(prototype, conversions.fill_odometry, (85,))
+            self._odometry_frames = (world_frame, base_frame)
+        odometry, message = result.base_odometry, self._odometry
+        values = message.values
+        values[:7] = odometry.pose
+        values[7:43] = odometry.pose_covariance.reshape(-1)
+        values[43:49] = odometry.twist
+        values[49:] = odometry.twist_covariance.reshape(-1)
+        message.stamp(*result.stamp)
+        self._send_odometry(message.buffer)
 
     def _write_velocities(self, k) -> None:
         if self.with_com:

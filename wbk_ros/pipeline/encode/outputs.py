@@ -20,6 +20,7 @@ from geometry_msgs.msg import (
     TwistWithCovarianceStamped,
     Vector3Stamped,
 )
+from nav_msgs.msg import Odometry
 from std_msgs.msg import Float64MultiArray, String, UInt8MultiArray
 from visualization_msgs.msg import MarkerArray
 
@@ -49,6 +50,8 @@ CONTACT_STATES = Output('~/contact_states', UInt8MultiArray, latched=True)
 """Latched: under `fixed` detection it is sent once, when the contact frames are set."""
 CONTACT_NORMAL_FORCES = Output('~/contact_normal_forces', Float64MultiArray)
 LEG_ODOMETRY = Output('~/leg_odometry', TwistWithCovarianceStamped)
+ODOMETRY = Output('~/odometry', Odometry)
+"""The base estimated from the IMU and the legs (base_source imu)."""
 TASK_JACOBIAN = Output('~/task_jacobian', Float64MultiArray)
 CONTACT_DRIFT = Output('~/contact_drift', Float64MultiArray)
 TASK_DRIFT = Output('~/task_drift', Float64MultiArray)

@@ -6,6 +6,7 @@ from typing import Optional
 
 from wbk_ros.core import Kinematics, RobotModel, RobotState, WholeBodyKinematics
 from wbk_ros.core.contacts import LegOdometry
+from wbk_ros.estimation.frame_odometry import FrameOdometry
 from wbk_ros.pipeline.config.parameters import Config
 from wbk_ros.pipeline.estimate.contact_tracker import ContactTracker
 from wbk_ros.pipeline.estimate.result import UpdateResult
@@ -47,15 +48,20 @@ class Estimator:
         """Run the forward pass of the held state (base known), with v where known."""
         return self.kinematics.update(state.q, state.v if state.has_velocity else None)
 
-    def judge(self, k: Kinematics, state: RobotState, stamp: tuple, received_ns: int
-              ) -> UpdateResult:
-        """Judge the contacts at `k` (the held state's kinematics), stamped (sec, nanosec)."""
+    def judge(self, k: Kinematics, state: RobotState, stamp: tuple, received_ns: int,
+              base_odometry: Optional[FrameOdometry] = None) -> UpdateResult:
+        """
+        Judge the contacts at `k` (the held state's kinematics), stamped (sec, nanosec).
+
+        `base_odometry` is the estimated base's, where the base filter gave the state its base.
+        """
         contacts = self.contacts
         states = contacts.update(k, state, stamp[0] * 1_000_000_000 + stamp[1])
         forces, leg = self.stance.normal_forces, contacts.leg
         return UpdateResult(stamp, received_ns, k, True, states,
                             None if forces is None else tuple(forces.tolist()),
-                            contacts.slip_mask, None if leg is None else _copy(leg))
+                            contacts.slip_mask, None if leg is None else _copy(leg),
+                            base_odometry)
 
     def update_legs_only(self, state: RobotState, stamp: tuple, received_ns: int
                          ) -> UpdateResult:

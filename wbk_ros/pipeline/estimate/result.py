@@ -6,6 +6,7 @@ from typing import NamedTuple, Optional
 
 from wbk_ros.core import Kinematics
 from wbk_ros.core.contacts import LegOdometry
+from wbk_ros.estimation.frame_odometry import FrameOdometry
 
 
 class UpdateResult(NamedTuple):
@@ -31,6 +32,8 @@ class UpdateResult(NamedTuple):
     """Bit i: contact i is in contact and faster than slip_threshold."""
     leg_odometry: Optional[LegOdometry]
     """Base twist [linear; angular] in base_frame with its covariance; None: no stance."""
+    base_odometry: Optional[FrameOdometry] = None
+    """The base_frame's pose and twist estimated from the IMU and legs (base_source imu)."""
 
     @property
     def slipping(self) -> tuple:

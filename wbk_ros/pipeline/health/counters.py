@@ -82,6 +82,7 @@ class InputHealth:
     joint_states: RateMeter = field(default_factory=RateMeter)
     odometry: RateMeter = field(default_factory=RateMeter)
     wrenches: RateMeter = field(default_factory=RateMeter)
+    imu: RateMeter = field(default_factory=RateMeter)
     rejected: Counter = field(default_factory=Counter)
     events: Counter = field(default_factory=Counter)
     unknown_names: set = field(default_factory=set)

@@ -9,11 +9,13 @@ outputs changes (ParameterSpec.rebuilds).
 """
 
 from wbk_ros.core import ModelError, RobotModel, RobotState
+from wbk_ros.estimation.joint_velocity import JointVelocityFilter
 from wbk_ros.pipeline.config.fits import check_fits, DoesNotFit
 from wbk_ros.pipeline.config.model_source import description_model
 from wbk_ros.pipeline.config.parameters import Config, Rebuilds, rebuilt_by
 from wbk_ros.pipeline.encode.encoder import OutputEncoder
 from wbk_ros.pipeline.estimate.estimator import Estimator
+from wbk_ros.pipeline.estimate.imu_base import ImuBase
 from wbk_ros.pipeline.estimate.stance import WrenchStance
 from wbk_ros.pipeline.ingest.logs import guarded
 from wbk_ros.wire.inputs import JointStateReader, OdometryReader
@@ -56,6 +58,10 @@ class ModelLife:
         self.state = RobotState(model, self.config.base_frame or None)
         if previous is not None:
             self.state.take_values(previous)
+        self.imu_base = self._imu_base(self.config)
+        if self.imu_base is not None:
+            self.state.forget_base()
+        self.velocity_filter = self._velocity_filter(self.config)
         self.estimator = previous_estimator
         if not model.mass > 0:
             self.log.warning(f'model "{model.name}" has no mass (no <inertial> in its URDF): '
@@ -87,13 +93,34 @@ class ModelLife:
         if Rebuilds.OUTPUTS in rebuilds:
             estimator = Estimator(self.model, config, self.estimator)
             encoder = OutputEncoder(estimator, self.sink, config)
+            velocity_filter = self._velocity_filter(config)
+        if Rebuilds.BASE_FILTER in rebuilds:
+            imu_base = self._imu_base(config)
         self.config = config
+        if Rebuilds.BASE_FILTER in rebuilds:
+            self.imu_base = imu_base
+            self.state.forget_base()
+            self.odom_stamp_ns = None
+            self.repeats.forget_base()
         if Rebuilds.BASE in rebuilds:
             self.state.rebase(config.base_frame or None)
             self.odom_stamp_ns = None
             self.repeats.forget_base()
         if Rebuilds.OUTPUTS in rebuilds:
+            self.velocity_filter = velocity_filter
             self._take_outputs(estimator, encoder)
+
+    def _imu_base(self, config: Config):
+        """Return the base filter the configuration asks for (base_source imu), or None."""
+        if config.base_source != 'imu' or not self.model.floating_base:
+            return None
+        return ImuBase(self.model, config, self.log.warning)
+
+    def _velocity_filter(self, config: Config):
+        """Return the joint velocity estimator, unless joint_velocity is measured."""
+        if config.joint_velocity == 'measured':
+            return None
+        return JointVelocityFilter(self.model, config.joint_velocity_cutoff)
 
     def _build_outputs(self) -> None:
         estimator = Estimator(self.model, self.config, self.estimator)

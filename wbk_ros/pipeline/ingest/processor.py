@@ -18,10 +18,12 @@ from wbk_ros.core import (
     RobotState,
     StateError,
 )
+from wbk_ros.estimation.joint_velocity import JointVelocityFilter
 from wbk_ros.pipeline.config.parameters import Config
 from wbk_ros.pipeline.encode.encoder import OutputEncoder
 from wbk_ros.pipeline.encode.outputs import Sink
 from wbk_ros.pipeline.estimate.estimator import Estimator
+from wbk_ros.pipeline.estimate.imu_base import ImuBase
 from wbk_ros.pipeline.estimate.result import UpdateResult
 from wbk_ros.pipeline.health.counters import DurationStats, InputHealth
 from wbk_ros.pipeline.health.snapshot import ProcessorSnapshot, snapshot_of
@@ -30,6 +32,7 @@ from wbk_ros.pipeline.ingest.logs import guarded, Log, LOG_THROTTLE
 from wbk_ros.pipeline.ingest.model_life import ModelLife
 from wbk_ros.pipeline.ingest.repeats import Repeats
 from wbk_ros.pipeline.ingest.streams import JointStreams, Verdict
+from wbk_ros.wire.imu import ImuReader
 from wbk_ros.wire.inputs import JointStateReader, OdometryReader
 
 
@@ -87,6 +90,11 @@ class InputProcessor(ModelLife):
         """Why the last odometry was refused, where none was taken since."""
         self.pending: Optional[tuple] = None
         """Stamp (sec, nanosec) of the joint state the next rate tick publishes."""
+        self.imu_reader = ImuReader()
+        self.imu_base: Optional[ImuBase] = None
+        """The base filter, under base_source imu."""
+        self.velocity_filter: Optional[JointVelocityFilter] = None
+        """Joint velocities from positions, unless joint_velocity is measured."""
         self.repeats = Repeats()
         self.streams = JointStreams(self.health.joint_states, self.repeats.forget_joints)
 
@@ -114,7 +122,7 @@ class InputProcessor(ModelLife):
         """Take a serialized nav_msgs/Odometry received at `receipt_ns` (steady clock; now)."""
         self.health.odometry.tick(time.monotonic_ns() if receipt_ns is None else receipt_ns)
         state = self.state
-        if state is None or not self.config.floating_base:
+        if state is None or not self.config.floating_base or self.imu_base is not None:
             return
         take = self.repeats.base[0]
         if take is not None:
@@ -141,6 +149,23 @@ class InputProcessor(ModelLife):
         self.odom_frame = msg.frame_id or None
         self.repeats.offer_base(state, self.odometry_reader)
         self._took_base(stamp_ns)
+
+    @guarded
+    def on_imu(self, data: bytes, receipt_ns: Optional[int] = None) -> None:
+        """Take a serialized sensor_msgs/Imu (base_source imu) received at `receipt_ns`."""
+        self.health.imu.tick(time.monotonic_ns() if receipt_ns is None else receipt_ns)
+        imu_base, state = self.imu_base, self.state
+        if imu_base is None or state is None:
+            return
+        try:
+            msg = self.imu_reader.read(data)
+            stamp_ns = msg.sec * 1_000_000_000 + msg.nanosec
+            if stamp_ns == 0:
+                self.health.events['zero_stamp'] += 1
+                stamp_ns = self.clock_ns()
+            imu_base.take_imu(msg, stamp_ns, state.base_frame)
+        except StateError as error:
+            self._reject(f'imu_{error.reason}', f'IMU refused: {error}')
 
     def _refuse_odometry(self, reason: str, cause: str) -> None:
         self.odometry_refusal = f'odometry refused: {cause}'
@@ -206,14 +231,27 @@ class InputProcessor(ModelLife):
             return
         if update.unknown:
             self.health.note_unknown(update.unknown)
-        self.repeats.offer_joints(state, self.joint_reader, msg.names, self.streams.last[1])
+        if self._estimates_velocities(msg.velocities):
+            if self.velocity_filter.update(state.q, state.v, update.slots, stamp_ns):
+                state.velocities_estimated(update.slots)
+            if not state.joint_velocities_complete:
+                self.repeats.forget_joints()
+        else:
+            self.repeats.offer_joints(state, self.joint_reader, msg.names, self.streams.last[1])
         self._took_joints(stamp, stamp_ns)
+
+    def _estimates_velocities(self, velocities) -> bool:
+        """Tell whether this message's joint velocities come from the positions' differences."""
+        mode = self.config.joint_velocity
+        return mode == 'estimated' or (mode == 'auto' and len(velocities) == 0)
 
     def _took_joints(self, stamp: tuple, stamp_ns: int) -> None:
         """Tell the listeners of a joint state taken, then publish (or hold it for the rate)."""
         self.last_joint_stamp_ns = stamp_ns
         for listener in self.listeners:
             listener.on_joints(stamp_ns)
+        if self.imu_base is not None and self.estimator is not None:
+            self.imu_base.update(self.state, stamp_ns, self.estimator.stance.states)
         if self.config.publish_rate > 0:
             self.pending = stamp
         elif self.ready:
@@ -260,6 +298,10 @@ class InputProcessor(ModelLife):
             self.odom_stamp_ns = None
         if self.estimator is not None:
             self.estimator.forget()
+        if self.imu_base is not None:
+            self.imu_base.restart('the joint state stamp went backwards')
+        if self.velocity_filter is not None:
+            self.velocity_filter.forget()
         for listener in self.listeners:
             listener.on_time_jump(stamp_ns)
 
@@ -285,7 +327,9 @@ class InputProcessor(ModelLife):
         estimator, encoder, world_frame = self.estimator, self.encoder, self.world_frame
         k = estimator.kinematics_of(state)
         encoder.send_link_poses(k, stamp, world_frame)
-        self.last_result = result = estimator.judge(k, state, stamp, self.receipt_ns)
+        self.last_result = result = estimator.judge(
+            k, state, stamp, self.receipt_ns,
+            None if self.imu_base is None else self.imu_base.last)
         encoder.send(result, world_frame, state.base_frame)
         for listener in self.listeners:
             listener.on_update(result)

@@ -1,0 +1,199 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The floating base estimated from the IMU and the stance legs (base_source: imu).
+
+Each IMU sample propagates the contact-aided invariant EKF; each joint state corrects it with
+the stance contacts' positions, which the legs' forward kinematics give in the IMU frame, and
+writes the estimate into the held state as odometry would. The filter's body is the IMU frame
+(any frame fixed to the root link); the outputs are the base frame's.
+"""
+
+import math
+from typing import Callable, Dict, Optional
+
+import numpy as np
+import pinocchio as pin
+
+from wbk_ros.core import FrameError, NonFiniteError, RobotModel, RobotState
+from wbk_ros.core.contacts import IN_CONTACT
+from wbk_ros.core.errors import UnusableFrameError
+from wbk_ros.core.kinematics import WholeBodyKinematics
+from wbk_ros.estimation.frame_odometry import frame_odometry, FrameOdometry
+from wbk_ros.estimation.invariant_ekf import ContactInvariantEKF
+from wbk_ros.estimation.noise import FilterNoise, ImuNoise
+from wbk_ros.estimation.so3 import gravity_aligned
+from wbk_ros.pipeline.config.parameters import Config
+from wbk_ros.wire.imu import ImuMessage
+
+IDENTITY_POSE = np.array((0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0))
+
+
+def filter_noise(config: Config) -> FilterNoise:
+    """Return the filter's noise model from the parameters."""
+    return FilterNoise(imu=ImuNoise(config.imu_gyro_noise, config.imu_accel_noise,
+                                    config.imu_gyro_bias_walk, config.imu_accel_bias_walk))
+
+
+class ImuBase:
+    """
+    The base filter of one model and configuration: IMU samples in, the base into the state.
+
+    Restarts (every contact and the biases forgotten, the base unknown until the next joint
+    state) where time runs back, the IMU falls silent longer than `odom_timeout`, or the
+    estimate stops being finite; `restarts` counts them and `restart_reason` says the last.
+    """
+
+    def __init__(self, model: RobotModel, config: Config, log_warning: Callable[[str], None]):
+        self.model = model
+        self.filter = ContactInvariantEKF(filter_noise(config))
+        self.kinematics = WholeBodyKinematics(model, (model.root_link,), config.contact_frames)
+        """Contact positions and Jacobians in the root frame: its base stays at the identity."""
+        self.contact_frames = tuple(config.contact_frames)
+        self.use_orientation = config.use_imu_orientation
+        self.position_variance = config.joint_position_noise ** 2
+        self.kinematics_variance = self.filter.noise.kinematics ** 2
+        self.timeout_ns = int(config.odom_timeout * 1e9)
+        self.gyro_density = config.imu_gyro_noise
+        self.warn = log_warning
+        self._q = model.neutral()
+        self.imu_frame: Optional[str] = None
+        self._root_M_imu = pin.SE3.Identity()
+        self.sample: Optional[tuple] = None
+        """(gyro, specific force, orientation) of the last IMU sample, in the IMU frame."""
+        self.period_s = 0.0
+        """Seconds between the last two IMU samples."""
+        self.time_ns: Optional[int] = None
+        """The filter's time: the last IMU or joint stamp it was propagated to."""
+        self.imu_stamp_ns: Optional[int] = None
+        """Stamp of the held IMU sample."""
+        self.started = False
+        self.restarts = 0
+        self.restart_reason = ''
+        self.last: Optional[FrameOdometry] = None
+        """The base frame's odometry of the last update."""
+
+    def take_imu(self, msg: ImuMessage, stamp_ns: int, base_frame: str) -> None:
+        """Propagate to the sample's stamp with the sample before; hold this one (StateError)."""
+        values = (*msg.angular_velocity, *msg.linear_acceleration)
+        if not all(math.isfinite(x) for x in values):
+            raise NonFiniteError('IMU angular velocity or linear acceleration is not finite')
+        orientation = None
+        if self.use_orientation:
+            orientation = np.array(msg.orientation)
+            norm = float(np.linalg.norm(orientation))
+            if not (math.isfinite(norm) and abs(norm - 1.0) < 1e-3):
+                raise NonFiniteError(f'IMU orientation is not a unit quaternion (norm {norm:g})')
+        self._use_frame(msg.frame_id or base_frame)
+        if self.time_ns is not None:
+            if stamp_ns < self.time_ns - self.timeout_ns or (
+                    self.sample is not None and stamp_ns - self.time_ns > self.timeout_ns):
+                gap = (stamp_ns - self.time_ns) * 1e-9
+                self.restart(f'the IMU stamp jumped by {gap:+.3f} s')
+            elif stamp_ns > self.time_ns:
+                self._advance(stamp_ns)
+        if self.time_ns is None or stamp_ns > self.time_ns:
+            if self.time_ns is not None:
+                self.period_s = (stamp_ns - self.time_ns) * 1e-9
+            self.time_ns = stamp_ns
+        self.sample = (np.array(values[:3]), np.array(values[3:]), orientation)
+        self.imu_stamp_ns = stamp_ns
+
+    def _use_frame(self, frame: str) -> None:
+        if frame == self.imu_frame:
+            return
+        try:
+            self._root_M_imu = self.model.root_from_frame(frame, 'IMU frame')
+        except FrameError as error:
+            raise UnusableFrameError(str(error)) from None
+        if self.imu_frame is not None:
+            self.restart(f'the IMU frame changed to "{frame}"')
+        self.imu_frame = frame
+
+    def _advance(self, stamp_ns: int) -> None:
+        """Propagate the started filter to `stamp_ns` with the held sample."""
+        if self.started and self.sample is not None:
+            gyro, accel, _ = self.sample
+            self.filter.propagate(gyro, accel, (stamp_ns - self.time_ns) * 1e-9)
+        self.time_ns = stamp_ns
+
+    def update(self, state: RobotState, stamp_ns: int, stance: np.ndarray) -> bool:
+        """
+        Correct with the stance legs at a joint state; write the base into `state`.
+
+        Returns whether the base is known (an IMU sample came and the joints are complete).
+        """
+        if self.sample is None or not state.joints_complete:
+            return False
+        if stamp_ns - self.imu_stamp_ns > self.timeout_ns:
+            self.restart(f'no IMU sample for {(stamp_ns - self.imu_stamp_ns) * 1e-9:.3f} s')
+            return False
+        if self.time_ns is not None and stamp_ns > self.time_ns:
+            self._advance(stamp_ns)
+        measurements = self._measurements(state)
+        standing = {i: measurements[i] for i, contact in enumerate(stance)
+                    if contact == IN_CONTACT}
+        if not self.started:
+            self._start(measurements, standing)
+        else:
+            self.filter.set_stance(standing)
+        if not (np.all(np.isfinite(self.filter.covariance))
+                and np.all(np.isfinite(self.filter.position))):
+            self.restart('the estimate was not finite')
+            return False
+        self._write_base(state)
+        return True
+
+    def _measurements(self, state: RobotState) -> Dict[int, tuple]:
+        """Each contact's position [m] in the IMU frame and covariance from the joints' noise."""
+        q = self._q
+        q[:7] = IDENTITY_POSE
+        q[7:] = state.q[7:]
+        k = self.kinematics.update(q)
+        positions = k.contact_positions()
+        imu_M_root = self._root_M_imu.inverse()
+        rotation = imu_M_root.rotation
+        out = {}
+        for i, jacobian in enumerate(self.kinematics.aligned_contact_jacobians()):
+            moved = rotation.dot(jacobian[:3, 6:])
+            covariance = (self.position_variance * moved.dot(moved.T)
+                          + self.kinematics_variance * np.eye(3))
+            out[i] = (imu_M_root.act(positions[i]), covariance)
+        return out
+
+    def _start(self, measurements: dict, standing: dict) -> None:
+        """Start at the first joint state: the root above the origin, the stance on z = 0."""
+        gyro, accel, orientation = self.sample
+        if orientation is not None:
+            rotation = pin.Quaternion(orientation[3], *orientation[:3]).matrix()
+        else:
+            rotation = gravity_aligned(accel)
+        feet = standing or measurements
+        heights = [rotation.dot(y)[2] for y, _ in feet.values()]
+        below = -float(np.mean(heights)) if heights else 0.0
+        root_offset = rotation.dot(self._root_M_imu.inverse().translation)
+        position = np.array((-root_offset[0], -root_offset[1], below))
+        self.filter.start(rotation, position, yaw_known=orientation is not None)
+        for contact, measurement in standing.items():
+            self.filter.add_contact(contact, measurement)
+        self.started = True
+
+    def _write_base(self, state: RobotState) -> None:
+        """Write the root's pose and twist into the state; keep the base frame's odometry."""
+        gyro = self.sample[0]
+        variance = self.gyro_density ** 2 / self.period_s if self.period_s > 0 else 0.0
+        imu_M_root = self._root_M_imu.inverse()
+        root = frame_odometry(self.filter, gyro, imu_M_root, variance)
+        state.set_root(root.pose, root.twist, root.twist_covariance)
+        base_M = imu_M_root * self.model.root_from_frame(state.base_frame)
+        self.last = frame_odometry(self.filter, gyro, base_M, variance)
+
+    def restart(self, reason: str) -> None:
+        """Forget the estimate: the filter starts again at the next joint state."""
+        self.started = False
+        self.sample = None
+        self.time_ns = None
+        self.restarts += 1
+        self.restart_reason = reason
+        self.last = None
+        self.warn(f'base filter restarted: {reason}')
