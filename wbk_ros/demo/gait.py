@@ -1,17 +1,19 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Stepping in place for the demo humanoid, kinematically consistent with a planted stance foot.
+Stepping for the demo humanoid, kinematically consistent with a planted stance foot.
 
 Joint motion is scripted; the base follows from the stance sole: its pose from the sole's fixed
 world pose and the leg's forward kinematics, its twist from J_c v = 0 solved for the base block.
+In place by default; with a stride (hip pitch swung forward, the ankle keeping the sole level)
+and a turn (hip yaw) it walks: each step's stance sole lies where the swing sole landed.
 The stance sole carries the body weight, the swing sole a trace of it; the joint efforts are the
 quasi-static ones of that support. A slide (`slip_step`) moves the stance sole for one step.
 """
 
 from dataclasses import dataclass
 import math
-from typing import Optional
+from typing import Optional, Sequence
 
 import numpy as np
 import pinocchio as pin
@@ -59,8 +61,15 @@ class SteppingGait:
     """Stepping in place: `sample(t)` gives joints and a base consistent with the stance sole."""
 
     def __init__(self, model: RobotModel, slip_step: Optional[int] = None,
-                 with_efforts: bool = True):
+                 with_efforts: bool = True, stride: float = 0.0, turn: float = 0.0):
+        """
+        Step in place, or walk: `stride` [rad] of hip pitch each way, `turn` [rad] of yaw a step.
+
+        The stride and the turn reach zero speed at each touch-down: the base velocity stays
+        continuous through the stance changes.
+        """
         self.model = model
+        self.stride, self.turn = stride, turn
         self.slip_step = slip_step
         """The step (0, 1, ...) during which the stance sole slides; None: it never does."""
         self.with_efforts = with_efforts
@@ -76,16 +85,28 @@ class SteppingGait:
         # Base above the origin, soles flat on the ground (z = 0).
         height = -base_M_soles['l'].translation[2]
         world_M_base = pin.SE3(np.eye(3), np.array([0.0, 0.0, height]))
-        self._world_M_sole = {side: world_M_base * base_M_soles[side] for side in 'lr'}
+        self._stance_soles = [world_M_base * base_M_soles['l']]
+        """World pose of each step's stance sole, found as the steps are first sampled."""
+
+    def stance_sole(self, step: int) -> pin.SE3:
+        """World pose of the stance sole of `step`: where the swing sole of the step before landed."""
+        soles = self._stance_soles
+        while len(soles) <= step:
+            n = len(soles)
+            base_M = self._base_M_soles(self._joints(n * STEP_PERIOD)[0])
+            landed, lifted = ('l', 'r') if n % 2 == 0 else ('r', 'l')
+            soles.append(soles[-1] * base_M[lifted].inverse() * base_M[landed])
+        return soles[step]
 
     def sample(self, t: float) -> GaitSample:
         """Joint and base state at time t [s]."""
-        stance = 'l' if int(t // STEP_PERIOD) % 2 == 0 else 'r'
+        step = int(t // STEP_PERIOD)
+        stance = 'l' if step % 2 == 0 else 'r'
         joint_q, joint_v = self._joints(t)
         base_M_soles = self._base_M_soles(joint_q)
         base_M_sole = base_M_soles[stance]
         offset, speed = self._slide(t)
-        world_M_sole = self._world_M_sole[stance]
+        world_M_sole = self.stance_sole(max(step, 0))
         world_M_sole = pin.SE3(world_M_sole.rotation, world_M_sole.translation + offset)
         world_M_base = world_M_sole * base_M_sole.inverse()
         q = np.concatenate([pin.SE3ToXYZQUAT(world_M_base), self._to_q(joint_q)])
@@ -132,6 +153,8 @@ class SteppingGait:
         bump_rate = math.pi * math.sin(2 * math.pi * s) / STEP_PERIOD
         stance = 'l' if step % 2 == 0 else 'r'
         sway_sign = 1.0 if stance == 'l' else -1.0
+        reach = math.cos(math.pi * s)
+        reach_rate = -math.pi * math.sin(math.pi * s) / STEP_PERIOD
 
         def put(name: str, value: float, rate: float) -> None:
             position[self._index[name]] = value
@@ -145,6 +168,10 @@ class SteppingGait:
             put(f'{side}_ankle_pitch', ankle - flex * bump, -flex * bump_rate)
             put(f'{side}_hip_roll', sway_sign * SWAY * bump, sway_sign * SWAY * bump_rate)
             put(f'{side}_ankle_roll', -sway_sign * SWAY * bump, -sway_sign * SWAY * bump_rate)
+            if self.stride or self.turn:
+                self._swing_forward(put, position, velocity, side,
+                                    reach if side == stance else -reach,
+                                    reach_rate if side == stance else -reach_rate)
         phase = 2 * math.pi * t / (2 * STEP_PERIOD)
         rate = 2 * math.pi / (2 * STEP_PERIOD)
         put('l_shoulder_pitch', 0.3 * math.sin(phase), 0.3 * rate * math.cos(phase))
@@ -154,6 +181,15 @@ class SteppingGait:
         put('torso_yaw', 0.1 * math.sin(phase), 0.1 * rate * math.cos(phase))
         put('head_yaw', math.remainder(HEAD_RATE * t, 2 * math.pi), HEAD_RATE)
         return position, velocity
+
+    def _swing_forward(self, put, position: Sequence[float], velocity: Sequence[float],
+                       side: str, reach: float, rate: float) -> None:
+        """Add the stride (hip pitch, the ankle undoing it) and the turn (hip yaw) of a leg."""
+        index = self._index
+        for name, gain in ((f'{side}_hip_pitch', -self.stride),
+                           (f'{side}_ankle_pitch', self.stride),
+                           (f'{side}_hip_yaw', 0.5 * self.turn)):
+            put(name, position[index[name]] + gain * reach, velocity[index[name]] + gain * rate)
 
     def _to_q(self, joint_positions: np.ndarray) -> np.ndarray:
         """Joint part of Pinocchio's q (continuous joints as cos, sin), assembled by the core."""

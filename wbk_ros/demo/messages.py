@@ -5,9 +5,10 @@
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
-from sensor_msgs.msg import JointState
+from sensor_msgs.msg import Imu, JointState
 
 from wbk_ros.demo.gait import GaitSample
+from wbk_ros.demo.imu import IMU_FRAME, ImuSample
 
 DEMO_URDF = 'demo_humanoid.urdf'
 WRENCH_TOPICS = {'l': 'contacts/l_sole/wrench', 'r': 'contacts/r_sole/wrench'}
@@ -29,6 +30,22 @@ def fill_messages(sample: GaitSample, stamp: Time, odom: Odometry, joints: Joint
     joints.position = sample.joint_positions.tolist()
     joints.velocity = sample.joint_velocities.tolist()
     joints.effort = sample.joint_efforts.tolist()
+
+
+def imu_message() -> Imu:
+    """Return the demo IMU's message: its frame, and no orientation (covariance[0] = -1)."""
+    msg = Imu()
+    msg.header.frame_id = IMU_FRAME
+    msg.orientation_covariance[0] = -1.0
+    return msg
+
+
+def fill_imu(sample: ImuSample, stamp: Time, msg: Imu) -> None:
+    """Write one IMU sample into its message, stamped `stamp`."""
+    msg.header.stamp = stamp
+    rate, force = msg.angular_velocity, msg.linear_acceleration
+    rate.x, rate.y, rate.z = sample.angular_velocity.tolist()
+    force.x, force.y, force.z = sample.linear_acceleration.tolist()
 
 
 def sole_wrenches() -> dict:
