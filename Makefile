@@ -10,7 +10,7 @@ export ROS_DOMAIN_ID ?= $(shell echo $$(( $$$$ % 90 + 5 )))
 
 .PHONY: demo test bench soak clean
 
-$(STAMP): requirements.txt requirements-test.txt requirements-ray.txt setup.py $(wildcard wbk_ros/core/*.c wbk_ros/core/*.h)
+$(STAMP): requirements.txt requirements-test.txt requirements-ray.txt setup.py $(wildcard wbk_ros/*/*.c wbk_ros/core/*.h)
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -r requirements-test.txt

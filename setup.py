@@ -22,9 +22,10 @@ setup(
         ('share/' + PACKAGE, ['package.xml']),
         ('share/' + PACKAGE + '/config', glob('config/*')),
     ],
-    ext_modules=[Extension(PACKAGE + f'.core.{name}', [f'wbk_ros/core/{name}.c'],
+    ext_modules=[Extension(f'{PACKAGE}.{folder}.{name}', [f'wbk_ros/{folder}/{name}.c'],
                            depends=['wbk_ros/core/_buffers.h'], extra_compile_args=['-O2'])
-                 for name in ('_merge', '_placements', '_stance')],
+                 for folder, name in (('core', '_merge'), ('core', '_placements'),
+                                      ('core', '_stance'), ('estimation', '_invariant_ekf'))],
     install_requires=['setuptools'],
     zip_safe=False,
     maintainer='wbk_ros developers',

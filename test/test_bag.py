@@ -20,6 +20,7 @@ from support.robots import robot_urdf, SOLO12, TALOS
 from wbk_ros.bag.cli import main as wbk_bag
 from wbk_ros.core import RobotModel
 from wbk_ros.demo.gait import STEP_PERIOD
+from wbk_ros.demo.motion import MotionOptions
 from wbk_ros.demo.record import record
 from wbk_ros.pipeline.encode import outputs
 
@@ -230,7 +231,7 @@ def in_contact_s(summary: str) -> float:
 
 def test_the_walking_demo_slips_only_where_its_stance_sole_slides(tmp_path, capsys):
     bag = tmp_path / 'walk'
-    record(bag, 3 * STEP_PERIOD, 200.0, slip_step=2)
+    record(bag, 3 * STEP_PERIOD, 200.0, MotionOptions(slip_step=2))
     summaries = {}
     for detection in ('fixed', 'wrench'):
         assert wbk_bag([str(bag), '-o', str(tmp_path / detection), '-p',

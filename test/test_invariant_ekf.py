@@ -8,12 +8,22 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from support.lie_reference import expm, group, hat, integrate_imu, log
+from wbk_ros.estimation import invariant_ekf
 from wbk_ros.estimation.invariant_ekf import ContactInvariantEKF, GRAVITY
 from wbk_ros.estimation.noise import FilterNoise, ImuNoise
 from wbk_ros.estimation.so3 import gamma2, gravity_aligned, left_jacobian
 
 RATE = np.array([0.3, -0.5, 0.8])
 FORCE = np.array([0.4, -0.2, 9.9])
+
+
+@pytest.fixture(params=['compiled', 'numpy'])
+def both_ways(request, monkeypatch):
+    """Run a test with the compiled helper, then with numpy alone."""
+    assert invariant_ekf._invariant_ekf is not None, 'the compiled helper is not built'
+    if request.param == 'numpy':
+        monkeypatch.setattr(invariant_ekf, '_invariant_ekf', None)
+    return request.param
 
 
 def a_filter(contacts=2, seed=0) -> ContactInvariantEKF:
@@ -27,6 +37,12 @@ def a_filter(contacts=2, seed=0) -> ContactInvariantEKF:
     a = rng.normal(size=(ekf.dimension, ekf.dimension))
     ekf.covariance = 1e-2 * a.dot(a.T) + 1e-3 * np.eye(ekf.dimension)
     return ekf
+
+
+def arrays(measured: dict) -> tuple:
+    """Return (contacts, positions, covariances) of {contact: (position, covariance)}."""
+    return (tuple(measured), np.array([value[0] for value in measured.values()]),
+            np.array([value[1] for value in measured.values()]))
 
 
 def as_matrix(ekf: ContactInvariantEKF) -> np.ndarray:
@@ -45,9 +61,10 @@ def perturbed(estimate: ContactInvariantEKF, error: np.ndarray) -> ContactInvari
     truth = ContactInvariantEKF()
     n = estimate.dimension
     matrix = expm(-hat(error[:n - 6])).dot(as_matrix(estimate))
-    truth.rotation, truth.velocity, truth.position = (matrix[:3, :3], matrix[:3, 3],
-                                                      matrix[:3, 4])
-    truth.contacts = {k: matrix[:3, 5 + i] for i, k in enumerate(estimate.contacts)}
+    truth.state = estimate.state.copy()
+    truth.contact_ids = list(estimate.contact_ids)
+    truth.rotation = matrix[:3, :3]
+    truth.state[9:n] = matrix[:3, 3:].T.reshape(-1)
     truth.gyro_bias = estimate.gyro_bias - error[n - 6:n - 3]
     truth.accel_bias = estimate.accel_bias - error[n - 3:]
     truth.covariance = estimate.covariance.copy()
@@ -70,7 +87,7 @@ def test_gamma_series_sum_to_their_definitions():
 
 
 @pytest.mark.parametrize('duration', [0.002, 0.5])
-def test_propagation_matches_the_integrated_constant_rates(duration):
+def test_propagation_matches_the_integrated_constant_rates(duration, both_ways):
     ekf = ContactInvariantEKF()
     start = pin.exp3(np.array([0.2, 0.1, -0.4]))
     ekf.start(start, np.array([1.0, 2.0, 0.5]), np.array([0.3, -0.1, 0.2]))
@@ -83,7 +100,7 @@ def test_propagation_matches_the_integrated_constant_rates(duration):
     assert np.allclose(ekf.position, position, atol=1e-9)
 
 
-def test_steps_compose_one_long_step_of_the_same_rates():
+def test_steps_compose_one_long_step_of_the_same_rates(both_ways):
     one, many = ContactInvariantEKF(), ContactInvariantEKF()
     for ekf in (one, many):
         ekf.start(np.eye(3), np.zeros(3), np.array([0.5, 0.0, 0.0]))
@@ -94,7 +111,7 @@ def test_steps_compose_one_long_step_of_the_same_rates():
     assert np.allclose(one.position, many.position, atol=1e-10)
 
 
-def test_error_dynamics_match_finite_differences_of_the_propagated_error():
+def test_error_dynamics_match_finite_differences_of_the_propagated_error(both_ways):
     estimate = a_filter()
     n, h, eps = estimate.dimension, 1e-5, 1e-6
     numeric = np.zeros((n, n))
@@ -119,7 +136,7 @@ def test_transition_is_the_exponential_of_the_error_dynamics():
     assert np.allclose(ekf.transition(0.01), expm(ekf.error_dynamics() * 0.01), atol=1e-13)
 
 
-def test_one_correction_equals_the_direct_ekf_update():
+def test_one_correction_equals_the_direct_ekf_update(both_ways):
     rng = np.random.default_rng(3)
     estimate = a_filter(contacts=1, seed=3)
     n = estimate.dimension
@@ -135,7 +152,7 @@ def test_one_correction_equals_the_direct_ekf_update():
     expected_matrix = expm(-hat(error[:n - 6])).dot(as_matrix(estimate))
     expected_covariance = (np.eye(n) - gain.dot(h)).dot(p)
     bias = estimate.gyro_bias - error[n - 6:n - 3]
-    estimate.correct({0: (measured, noise)})
+    estimate.correct(*arrays({0: (measured, noise)}))
     assert np.allclose(as_matrix(estimate), expected_matrix, atol=1e-12)
     assert np.allclose(estimate.covariance, expected_covariance, atol=1e-12)
     assert np.allclose(estimate.gyro_bias, bias, atol=1e-12)
@@ -174,12 +191,12 @@ def standing(seconds, gyro_bias, accel_bias, seed=0, rate=400.0):
         ekf.propagate(gyro, accel, dt)
         measured = {k: (tilt.T.dot(foot) + rng.normal(scale=1e-3, size=3), 1e-6 * np.eye(3))
                     for k, foot in enumerate(feet)}
-        ekf.set_stance(measured)
+        ekf.set_stance(*arrays(measured))
         yaw_variances.append(ekf.covariance[2, 2])
     return ekf, np.array(yaw_variances)
 
 
-def test_gyro_and_vertical_accelerometer_biases_converge_while_standing():
+def test_gyro_and_vertical_accelerometer_biases_converge_while_standing(both_ways):
     gyro_bias, accel_bias = np.array([0.01, -0.02, 0.008]), np.array([0.05, -0.04, 0.08])
     ekf, _ = standing(20.0, gyro_bias, accel_bias)
     assert np.allclose(ekf.gyro_bias, gyro_bias, atol=1e-3)
@@ -187,7 +204,7 @@ def test_gyro_and_vertical_accelerometer_biases_converge_while_standing():
     assert np.linalg.norm(ekf.velocity) < 0.01
 
 
-def test_yaw_covariance_grows_while_roll_and_pitch_settle():
+def test_yaw_covariance_grows_while_roll_and_pitch_settle(both_ways):
     ekf, yaw = standing(10.0, np.zeros(3), np.zeros(3))
     assert yaw[-1] > 10 * yaw[len(yaw) // 10] > 0
     assert np.all(np.diff(yaw[len(yaw) // 10:]) > -1e-15)
@@ -217,3 +234,28 @@ def test_odometry_covariances_are_those_of_the_sampled_errors():
                        atol=0.1 * np.abs(nominal.pose_covariance).max())
     assert np.allclose(np.cov(np.array(twist_errors).T), nominal.twist_covariance,
                        atol=0.1 * np.abs(nominal.twist_covariance).max())
+
+
+def test_the_compiled_steps_equal_numpys(monkeypatch):
+    compiled, numpy_only = a_filter(contacts=3, seed=7), a_filter(contacts=3, seed=7)
+    measured = {k: (np.array([0.1 * k, 0.2, -0.5]), 1e-4 * np.eye(3)) for k in (0, 2)}
+    compiled.propagate(RATE, FORCE, 0.003)
+    compiled.correct(*arrays(measured))
+    monkeypatch.setattr(invariant_ekf, '_invariant_ekf', None)
+    numpy_only.propagate(RATE, FORCE, 0.003)
+    numpy_only.correct(*arrays(measured))
+    assert np.allclose(compiled.state, numpy_only.state, atol=1e-12)
+    assert np.allclose(compiled.covariance, numpy_only.covariance, atol=1e-12)
+
+
+def test_the_compiled_odometry_equals_numpys():
+    from wbk_ros.estimation import frame_odometry as module
+    ekf = a_filter(contacts=2, seed=9)
+    imu_M_base = pin.SE3(pin.exp3(np.array([0.3, -0.2, 2.5])), np.array([0.05, -0.1, 0.2]))
+    gyro = np.array([0.3, -0.2, 0.5])
+    compiled = module.odometry_values(ekf, gyro, imu_M_base, 1e-3, np.zeros(85))
+    reference = module.frame_odometry(ekf, gyro, imu_M_base, 1e-3)
+    assert np.allclose(compiled[:7], reference.pose, atol=1e-12)
+    assert np.allclose(compiled[7:43], reference.pose_covariance.reshape(-1), atol=1e-12)
+    assert np.allclose(compiled[43:49], reference.twist, atol=1e-12)
+    assert np.allclose(compiled[49:], reference.twist_covariance.reshape(-1), atol=1e-12)

@@ -14,7 +14,7 @@ from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 from support.harness import Harness
 from support.kinematics_reference import random_state
-from support.messages import joint_state, joint_state_of, odometry, stamp
+from support.messages import joint_state, joint_state_of, joint_values, odometry, stamp
 from support.robots import DEMO_URDF, robot_urdf, TALOS
 from wbk_ros.core import RobotModel
 from wbk_ros.demo.gait import STEP_PERIOD, SteppingGait
@@ -172,14 +172,35 @@ def test_each_bad_message_is_counted_and_the_next_good_one_answered(talos_harnes
     assert values['rejected: out_of_range'] == '1'
 
 
-def test_joint_states_without_velocities_give_poses_but_no_residuals(talos_harness, talos):
+def test_joint_states_without_velocities_give_no_residuals_where_only_measured_ones_count(talos):
+    h = Harness({'urdf_path': str(robot_urdf(TALOS)), 'contact_frames': CONTACTS,
+                 'joint_velocity': 'measured'})
+    try:
+        assert h.connected()
+        q, v, odom, joints = talos_inputs(talos)
+        for at in (2.5, 2.51):
+            h.send(odom, joint_state(joints.name, joints.position, (), at))
+        h.spin_for(0.1)
+        assert h.received['residual'] == []
+        contacts = h.diagnostics()['contacts']
+        assert contacts[1].startswith('residuals not published: no velocity for 32 joints: ')
+    finally:
+        h.close()
+
+
+def test_positions_alone_give_residuals_of_their_differences(talos_harness, talos):
     h = talos_harness
-    q, v, odom, joints = talos_inputs(talos)
-    h.send(odom, joint_state(joints.name, joints.position, (), 2.5))
-    h.spin_for(0.1)
-    assert h.received['residual'] == []
-    contacts = h.diagnostics()['contacts']
-    assert contacts[1].startswith('residuals not published: no velocity for 32 joints: ')
+    q, v, odom, _ = talos_inputs(talos)
+    names, positions, _ = joint_values(talos, q, v)
+    dt = 0.004
+    moved = talos.integrate(q, np.concatenate([np.zeros(6), v[6:] * dt]))
+    _, later, _ = joint_values(talos, moved, v)
+    expected = np.concatenate([reference_frame_velocity(talos, moved, v, frame)[:3]
+                               for frame in CONTACTS])
+    h.send(odom, joint_state(names, positions, (), 2.5))
+    h.send(odometry(q[:7], v[:6], 'base_link', 2.5 + dt), joint_state(names, later, (), 2.5 + dt))
+    assert h.spin_until(lambda: any(np.allclose(msg.data, expected, atol=1e-6)
+                                    for msg in h.received['residual']))
 
 
 def test_model_from_the_latched_topic_is_replaced_and_a_bad_one_is_refused():

@@ -89,7 +89,7 @@ class SteppingGait:
         """World pose of each step's stance sole, found as the steps are first sampled."""
 
     def stance_sole(self, step: int) -> pin.SE3:
-        """World pose of the stance sole of `step`: where the swing sole of the step before landed."""
+        """Return the world pose of the stance sole of `step`: where the last swing sole landed."""
         soles = self._stance_soles
         while len(soles) <= step:
             n = len(soles)

@@ -62,7 +62,7 @@ class SimulatedImu:
         return rotation.dot(self._base_M_imu.rotation), angular, linear
 
     def truth(self, t: float) -> tuple:
-        """True angular velocity and specific force in the IMU frame at time t."""
+        """Return the true angular velocity and specific force in the IMU frame at time t."""
         rotation, angular, _ = self._world_motion(t)
         before = self._world_motion(t - DIFFERENCE_STEP)[2]
         after = self._world_motion(t + DIFFERENCE_STEP)[2]

@@ -2,56 +2,57 @@
 # SPDX-License-Identifier: Apache-2.0
 """The demo motion source: the demo humanoid's description, joint states, odometry, wrenches."""
 
+from collections import deque
 from typing import Optional
 
-from geometry_msgs.msg import WrenchStamped
-from nav_msgs.msg import Odometry
+import numpy as np
 from rclpy.node import Node
-from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
 from wbk_ros.core import RobotModel
-from wbk_ros.demo.gait import SteppingGait
-from wbk_ros.demo.messages import (
-    DEMO_URDF,
-    fill_messages,
-    fill_wrenches,
-    sole_wrenches,
-    WRENCH_TOPICS,
-)
+from wbk_ros.demo.messages import DEMO_URDF
+from wbk_ros.demo.motion import DemoMotion, MotionOptions
 from wbk_ros.node.qos import LATCHED_QOS
 from wbk_ros.resources import config_file
 
+TRUTH_KEPT = 2000
+"""True base poses remembered, by stamp, for a status line to compare an estimate with."""
+
 
 class DemoSource(Node):
-    """Publishes stepping in place: odometry and sole wrenches, then the joint state."""
+    """Publishes the demo motion: IMU, odometry and sole wrenches, then the joint state."""
 
-    def __init__(self, rate_hz: float = 500.0, slip_step: Optional[int] = None,
-                 with_efforts: bool = True, **kwargs):
+    def __init__(self, rate_hz: float = 500.0, options: MotionOptions = MotionOptions(),
+                 **kwargs):
         super().__init__('wbk_demo', **kwargs)
         urdf = config_file(DEMO_URDF).read_text()
-        self.gait = SteppingGait(RobotModel.from_xml(urdf), slip_step, with_efforts)
+        self.motion = DemoMotion(RobotModel.from_xml(urdf), options)
+        self.gait = self.motion.gait
         self.pub_description = self.create_publisher(String, 'robot_description', LATCHED_QOS)
-        self.pub_odom = self.create_publisher(Odometry, 'odom', 10)
-        self.pub_joints = self.create_publisher(JointState, 'joint_states', 10)
-        self.pub_wrenches = {side: self.create_publisher(WrenchStamped, topic, 10)
-                             for side, topic in WRENCH_TOPICS.items()}
-        self.msg_wrenches = sole_wrenches()
+        self.publishers_by_topic = {topic: self.create_publisher(kind, topic, 10)
+                                    for topic, kind in self.motion.topics}
         self.pub_description.publish(String(data=urdf))
-        self.msg_joints = JointState(name=list(self.gait.joint_names))
-        self.msg_odom = Odometry()
-        self.msg_odom.header.frame_id = 'odom'
-        self.msg_odom.child_frame_id = self.gait.model.root_link
         self.start_ns = self.get_clock().now().nanoseconds
+        self._truth: deque = deque(maxlen=TRUTH_KEPT)
+        self.distance = 0.0
+        """Metres the base has travelled."""
         self.create_timer(1.0 / rate_hz, self.step)
+
+    def truth(self, stamp_ns: int) -> Optional[tuple]:
+        """Return (true base pose [x y z qx qy qz qw], distance walked) of an instant's stamp."""
+        for stamp, pose, distance in reversed(self._truth):
+            if stamp == stamp_ns:
+                return pose, distance
+        return None
 
     def step(self) -> None:
         """Publish the state at the current time since start."""
         now = self.get_clock().now()
-        sample = self.gait.sample((now.nanoseconds - self.start_ns) * 1e-9)
-        fill_messages(sample, now.to_msg(), self.msg_odom, self.msg_joints)
-        fill_wrenches(sample, now.to_msg(), self.msg_wrenches)
-        self.pub_odom.publish(self.msg_odom)
-        for side, publisher in self.pub_wrenches.items():
-            publisher.publish(self.msg_wrenches[side])
-        self.pub_joints.publish(self.msg_joints)
+        t = (now.nanoseconds - self.start_ns) * 1e-9
+        messages = self.motion.messages(t, now.to_msg())
+        pose = self.motion.last.base_pose.copy()
+        if self._truth:
+            self.distance += float(np.linalg.norm(pose[:3] - self._truth[-1][1][:3]))
+        self._truth.append((now.nanoseconds, pose, self.distance))
+        for topic, msg in messages:
+            self.publishers_by_topic[topic].publish(msg)

@@ -14,9 +14,13 @@ covariance that corrects it.
 The IMU drives the propagation; each stance contact's position measured in the IMU frame by
 the legs' forward kinematics, `y_k = R^T (d_k - p)`, corrects it. A contact enters the state
 when it starts standing (its point where the legs put it) and leaves when it lifts.
+
+The state is one array in the error's order (R row-major, v, p, d_1 .. d_K, b_g, b_a): the
+compiled helper (`_invariant_ekf.c`) runs each step in one call; numpy does the same where it
+is not built.
 """
 
-from typing import Dict, Iterable, Optional, Tuple
+from typing import Dict, Iterable, Optional, Sequence, Tuple
 
 import numpy as np
 import pinocchio as pin
@@ -24,36 +28,93 @@ import pinocchio as pin
 from wbk_ros.estimation.noise import FilterNoise
 from wbk_ros.estimation.so3 import gamma2, left_jacobian, skew
 
+try:
+    from wbk_ros.estimation import _invariant_ekf
+except ImportError:
+    _invariant_ekf = None
+
 GRAVITY = np.array((0.0, 0.0, -9.81))
 """World gravity [m/s^2]; world z points up."""
 ROTATION, VELOCITY, POSITION = slice(0, 3), slice(3, 6), slice(6, 9)
 """Error-state rows of the orientation, velocity and position."""
 UNSEEN = 1e-12
 """Variance standing for 'known by definition' (the start's yaw and position) in P."""
+MAX_CONTACTS = 16
+"""Stance contacts the state holds at most (the compiled helper's bound)."""
 
 Measurement = Tuple[np.ndarray, np.ndarray]
 """A contact's position [m] in the IMU frame and its 3 x 3 covariance [m^2]."""
 
 
 class ContactInvariantEKF:
-    """The filter: `propagate` with each IMU sample, `correct` with each stance's kinematics."""
+    """The filter: `propagate` with each IMU sample, `set_stance` with each stance's kinematics."""
 
     def __init__(self, noise: FilterNoise = FilterNoise(), gravity: np.ndarray = GRAVITY):
         self.noise = noise
         self.gravity = np.asarray(gravity, dtype=float)
         self._gravity_cross = skew(self.gravity)
-        self.rotation = np.eye(3)
-        """R: orientation world <- IMU."""
-        self.velocity = np.zeros(3)
-        """v: IMU velocity [m/s] in the world."""
-        self.position = np.zeros(3)
-        """p: IMU position [m] in the world."""
-        self.gyro_bias = np.zeros(3)
-        self.accel_bias = np.zeros(3)
-        self.contacts: Dict[object, np.ndarray] = {}
-        """Stance contact id -> world position d_k [m], in the error state's order."""
+        imu = noise.imu
+        self._noise = np.array((imu.gyro, imu.accel, imu.gyro_bias_walk, imu.accel_bias_walk,
+                                noise.contact_walk, *self.gravity))
+        """What the compiled propagation takes: the densities, then gravity."""
+        self.contact_ids: list = []
+        """Stance contact ids in the error state's order."""
+        self._slots = np.arange(MAX_CONTACTS, dtype=np.int64)
+        self.state = np.zeros(21)
+        self.state[0:9] = np.eye(3).reshape(-1)
         self.covariance = np.eye(15)
         """P of the right-invariant error (15 + 3K square)."""
+
+    @property
+    def rotation(self) -> np.ndarray:
+        """R: orientation world <- IMU (a view into the state)."""
+        return self.state[0:9].reshape(3, 3)
+
+    @rotation.setter
+    def rotation(self, value: np.ndarray) -> None:
+        self.state[0:9] = np.asarray(value, dtype=float).reshape(-1)
+
+    @property
+    def velocity(self) -> np.ndarray:
+        """v: IMU velocity [m/s] in the world."""
+        return self.state[9:12]
+
+    @velocity.setter
+    def velocity(self, value: np.ndarray) -> None:
+        self.state[9:12] = value
+
+    @property
+    def position(self) -> np.ndarray:
+        """p: IMU position [m] in the world."""
+        return self.state[12:15]
+
+    @position.setter
+    def position(self, value: np.ndarray) -> None:
+        self.state[12:15] = value
+
+    @property
+    def gyro_bias(self) -> np.ndarray:
+        """b_g [rad/s]."""
+        return self.state[-6:-3]
+
+    @gyro_bias.setter
+    def gyro_bias(self, value: np.ndarray) -> None:
+        self.state[-6:-3] = value
+
+    @property
+    def accel_bias(self) -> np.ndarray:
+        """b_a [m/s^2]."""
+        return self.state[-3:]
+
+    @accel_bias.setter
+    def accel_bias(self, value: np.ndarray) -> None:
+        self.state[-3:] = value
+
+    @property
+    def contacts(self) -> Dict[object, np.ndarray]:
+        """Stance contact id -> world position d_k [m] (views into the state)."""
+        return {contact: self.state[15 + 3 * i:18 + 3 * i]
+                for i, contact in enumerate(self.contact_ids)}
 
     def start(self, rotation: np.ndarray, position: np.ndarray,
               velocity: Optional[np.ndarray] = None, yaw_known: bool = False) -> None:
@@ -65,11 +126,11 @@ class ContactInvariantEKF:
         measured (then each axis does).
         """
         noise = self.noise
-        self.rotation = np.array(rotation, dtype=float)
-        self.position = np.array(position, dtype=float)
-        self.velocity = np.zeros(3) if velocity is None else np.array(velocity, dtype=float)
-        self.gyro_bias, self.accel_bias = np.zeros(3), np.zeros(3)
-        self.contacts = {}
+        self.contact_ids = []
+        self.state = np.zeros(21)
+        self.rotation, self.position = rotation, position
+        if velocity is not None:
+            self.velocity = velocity
         tilt = noise.initial_tilt ** 2
         variances = [tilt, tilt, tilt if yaw_known else UNSEEN,
                      *[noise.initial_velocity ** 2] * 3, *[UNSEEN] * 3,
@@ -79,17 +140,17 @@ class ContactInvariantEKF:
     @property
     def dimension(self) -> int:
         """Size of the error state: 15 + 3 per stance contact."""
-        return 15 + 3 * len(self.contacts)
+        return 15 + 3 * len(self.contact_ids)
 
     @property
     def bias_rows(self) -> slice:
         """Error-state rows of the gyro then accelerometer bias."""
-        start = 9 + 3 * len(self.contacts)
+        start = 9 + 3 * len(self.contact_ids)
         return slice(start, start + 6)
 
     def contact_rows(self, contact: object) -> slice:
         """Error-state rows of a stance contact's position."""
-        start = 9 + 3 * list(self.contacts).index(contact)
+        start = 9 + 3 * self.contact_ids.index(contact)
         return slice(start, start + 3)
 
     def propagate(self, gyro: np.ndarray, accel: np.ndarray, dt: float) -> None:
@@ -100,12 +161,16 @@ class ContactInvariantEKF:
         covariance by `Phi (P + Q dt) Phi^T`, Phi the exact transition of the linear error
         dynamics over dt at the step's start.
         """
+        if _invariant_ekf is not None:
+            _invariant_ekf.propagate(self.state, self.covariance,
+                                     np.concatenate((gyro, accel)), self._noise, dt)
+            return
         rate = np.asarray(gyro, dtype=float) - self.gyro_bias
         force = np.asarray(accel, dtype=float) - self.accel_bias
         transition = self.transition(dt)
         noise = self.process_noise()
         phi = rate * dt
-        rotation, velocity = self.rotation, self.velocity
+        rotation, velocity = self.rotation.copy(), self.velocity.copy()
         gravity = self.gravity
         self.position = (self.position + velocity * dt + rotation.dot(gamma2(phi).dot(force))
                          * dt * dt + 0.5 * gravity * dt * dt)
@@ -167,36 +232,50 @@ class ContactInvariantEKF:
         noise[VELOCITY, VELOCITY] += imu.accel ** 2 * np.eye(3)
         for rows, _ in self._contact_points():
             noise[rows, rows] += self.noise.contact_walk ** 2 * np.eye(3)
-        biases = self.bias_rows
-        gyro = biases.start
+        gyro = self.bias_rows.start
         noise[gyro:gyro + 3, gyro:gyro + 3] = imu.gyro_bias_walk ** 2 * np.eye(3)
         noise[gyro + 3:gyro + 6, gyro + 3:gyro + 6] = imu.accel_bias_walk ** 2 * np.eye(3)
         return noise
 
-    def correct(self, measurements: Dict[object, Measurement]) -> None:
+    def correct(self, contacts: Sequence, positions: np.ndarray, covariances: np.ndarray
+                ) -> None:
         """
-        Correct with the stance contacts' measured positions: those the state holds.
+        Correct with stance contacts' positions measured in the IMU frame: those it holds.
 
+        `positions` (m, 3) [m] and `covariances` (m, 3, 3) [m^2] are those of `contacts`.
         Residual `r_k = R y_k + p - d_k = xi_p - xi_dk + R n_k` (H: +I on p, -I on d_k, noise
         `R C_k R^T`); the gain's estimate of xi is undone on the group, `X = exp(-K r) X_hat`,
         and subtracted from the biases.
         """
-        known = [(contact, value) for contact, value in measurements.items()
-                 if contact in self.contacts]
-        if not known:
+        ids = self.contact_ids
+        if tuple(contacts) == tuple(ids):
+            rows, slots = slice(None), self._slots[:len(ids)]
+        else:
+            rows = [i for i, contact in enumerate(contacts) if contact in ids]
+            slots = np.array([ids.index(contacts[i]) for i in rows], dtype=np.int64)
+        if not len(slots):
             return
+        positions, covariances = positions[rows], covariances[rows]
+        if _invariant_ekf is not None:
+            _invariant_ekf.correct(self.state, self.covariance,
+                                   np.ascontiguousarray(positions, dtype=float),
+                                   np.ascontiguousarray(covariances, dtype=float), slots)
+            return
+        self._correct_by_numpy(list(zip(slots.tolist(), zip(positions, covariances))))
+
+    def _correct_by_numpy(self, known: list) -> None:
         rotation, position = self.rotation, self.position
         count = len(known)
         residual = np.empty(3 * count)
         noise = np.zeros((3 * count, 3 * count))
         p_rows = np.tile(np.arange(6, 9), count)
         d_rows = np.empty(3 * count, dtype=np.intp)
-        for i, (contact, (measured, covariance)) in enumerate(known):
+        for i, (slot, (measured, covariance)) in enumerate(known):
             block = slice(3 * i, 3 * i + 3)
-            residual[block] = rotation.dot(measured) + position - self.contacts[contact]
+            residual[block] = (rotation.dot(measured) + position
+                               - self.state[15 + 3 * slot:18 + 3 * slot])
             noise[block, block] = rotation.dot(covariance).dot(rotation.T)
-            rows = self.contact_rows(contact)
-            d_rows[block] = np.arange(rows.start, rows.stop)
+            d_rows[block] = np.arange(9 + 3 * slot, 12 + 3 * slot)
         covariance = self.covariance
         p_h = covariance[:, p_rows] - covariance[:, d_rows]
         innovation = p_h[p_rows] - p_h[d_rows] + noise
@@ -210,13 +289,10 @@ class ContactInvariantEKF:
         step = -error[ROTATION]
         turn, jacobian = pin.exp3(step), left_jacobian(step)
         self.rotation = turn.dot(self.rotation)
-        self.velocity = turn.dot(self.velocity) - jacobian.dot(error[VELOCITY])
-        self.position = turn.dot(self.position) - jacobian.dot(error[POSITION])
-        for rows, contact in zip(self._contact_slices(), list(self.contacts)):
-            self.contacts[contact] = turn.dot(self.contacts[contact]) - jacobian.dot(error[rows])
-        biases = self.bias_rows
-        self.gyro_bias = self.gyro_bias - error[biases.start:biases.start + 3]
-        self.accel_bias = self.accel_bias - error[biases.start + 3:biases.stop]
+        points = self.state[9:9 + 3 * (2 + len(self.contact_ids))].reshape(-1, 3)
+        points[:] = points.dot(turn.T) - error[3:9 + 3 * len(self.contact_ids)].reshape(
+            -1, 3).dot(jacobian.T)
+        self.state[-6:] -= error[-6:]
 
     def add_contact(self, contact: object, measurement: Measurement) -> None:
         """
@@ -225,9 +301,11 @@ class ContactInvariantEKF:
         `d = p + R y`: its error is the position's (`xi_d = xi_p + R n`), so P grows by a copy
         of the position's rows and columns, plus the measurement's noise.
         """
+        if len(self.contact_ids) >= MAX_CONTACTS:
+            return
         measured, noise = measurement
         n = self.dimension
-        insert = 9 + 3 * len(self.contacts)
+        insert = 9 + 3 * len(self.contact_ids)
         grow = np.zeros((n + 3, n))
         grow[:insert, :insert] = np.eye(insert)
         grow[insert:insert + 3, POSITION] = np.eye(3)
@@ -235,31 +313,34 @@ class ContactInvariantEKF:
         covariance = grow.dot(self.covariance).dot(grow.T)
         rotation = self.rotation
         covariance[insert:insert + 3, insert:insert + 3] += rotation.dot(noise).dot(rotation.T)
+        point = self.position + rotation.dot(measured)
+        self.state = np.concatenate((self.state[:insert + 6], point, self.state[insert + 6:]))
         self.covariance = covariance
-        self.contacts[contact] = self.position + rotation.dot(measured)
+        self.contact_ids.append(contact)
 
     def remove_contact(self, contact: object) -> None:
         """Take a contact that lifted out of the state (its rows and columns marginalised)."""
         rows = self.contact_rows(contact)
         keep = np.r_[0:rows.start, rows.stop:self.dimension]
         self.covariance = self.covariance[np.ix_(keep, keep)]
-        del self.contacts[contact]
+        self.state = np.concatenate((self.state[:rows.start + 6], self.state[rows.stop + 6:]))
+        self.contact_ids.remove(contact)
 
-    def set_stance(self, measurements: Dict[object, Measurement]) -> None:
+    def set_stance(self, contacts: Sequence, positions: np.ndarray,
+                   covariances: np.ndarray) -> None:
         """Correct with the contacts that stood and stand; drop the lifted, add the new."""
-        for contact in [c for c in self.contacts if c not in measurements]:
-            self.remove_contact(contact)
-        self.correct(measurements)
-        for contact, measurement in measurements.items():
-            if contact not in self.contacts:
-                self.add_contact(contact, measurement)
-
-    def _contact_slices(self) -> Iterable[slice]:
-        return (slice(9 + 3 * i, 12 + 3 * i) for i in range(len(self.contacts)))
+        if tuple(contacts) != tuple(self.contact_ids):
+            for contact in [c for c in self.contact_ids if c not in contacts]:
+                self.remove_contact(contact)
+        self.correct(contacts, positions, covariances)
+        for i, contact in enumerate(contacts):
+            if contact not in self.contact_ids:
+                self.add_contact(contact, (positions[i], covariances[i]))
 
     def _contact_points(self) -> Iterable[tuple]:
         """(rows, d_k) of each stance contact."""
-        return zip(self._contact_slices(), self.contacts.values())
+        return ((slice(9 + 3 * i, 12 + 3 * i), self.state[15 + 3 * i:18 + 3 * i])
+                for i in range(len(self.contact_ids)))
 
     def _points(self) -> Iterable[tuple]:
         """(rows, x) of the group's translations: velocity, position, each contact."""

@@ -179,12 +179,8 @@ class OutputEncoder:
             prototype.header.frame_id = world_frame
             self._odometry = SerializedMessage(prototype, conversions.fill_odometry, (85,))
             self._odometry_frames = (world_frame, base_frame)
-        odometry, message = result.base_odometry, self._odometry
-        values = message.values
-        values[:7] = odometry.pose
-        values[7:43] = odometry.pose_covariance.reshape(-1)
-        values[43:49] = odometry.twist
-        values[49:] = odometry.twist_covariance.reshape(-1)
+        message = self._odometry
+        message.values[:] = result.base_odometry
         message.stamp(*result.stamp)
         self._send_odometry(message.buffer)
 

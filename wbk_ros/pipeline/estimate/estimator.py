@@ -4,9 +4,10 @@
 
 from typing import Optional
 
+import numpy as np
+
 from wbk_ros.core import Kinematics, RobotModel, RobotState, WholeBodyKinematics
 from wbk_ros.core.contacts import LegOdometry
-from wbk_ros.estimation.frame_odometry import FrameOdometry
 from wbk_ros.pipeline.config.parameters import Config
 from wbk_ros.pipeline.estimate.contact_tracker import ContactTracker
 from wbk_ros.pipeline.estimate.result import UpdateResult
@@ -49,7 +50,7 @@ class Estimator:
         return self.kinematics.update(state.q, state.v if state.has_velocity else None)
 
     def judge(self, k: Kinematics, state: RobotState, stamp: tuple, received_ns: int,
-              base_odometry: Optional[FrameOdometry] = None) -> UpdateResult:
+              base_odometry: Optional[np.ndarray] = None) -> UpdateResult:
         """
         Judge the contacts at `k` (the held state's kinematics), stamped (sec, nanosec).
 
@@ -61,7 +62,7 @@ class Estimator:
         return UpdateResult(stamp, received_ns, k, True, states,
                             None if forces is None else tuple(forces.tolist()),
                             contacts.slip_mask, None if leg is None else _copy(leg),
-                            base_odometry)
+                            None if base_odometry is None else base_odometry.copy())
 
     def update_legs_only(self, state: RobotState, stamp: tuple, received_ns: int
                          ) -> UpdateResult:

@@ -10,7 +10,7 @@ writes the estimate into the held state as odometry would. The filter's body is 
 """
 
 import math
-from typing import Callable, Dict, Optional
+from typing import Callable, Optional
 
 import numpy as np
 import pinocchio as pin
@@ -19,7 +19,7 @@ from wbk_ros.core import FrameError, NonFiniteError, RobotModel, RobotState
 from wbk_ros.core.contacts import IN_CONTACT
 from wbk_ros.core.errors import UnusableFrameError
 from wbk_ros.core.kinematics import WholeBodyKinematics
-from wbk_ros.estimation.frame_odometry import frame_odometry, FrameOdometry
+from wbk_ros.estimation.frame_odometry import ODOMETRY_VALUES, odometry_values
 from wbk_ros.estimation.invariant_ekf import ContactInvariantEKF
 from wbk_ros.estimation.noise import FilterNoise, ImuNoise
 from wbk_ros.estimation.so3 import gravity_aligned
@@ -27,6 +27,8 @@ from wbk_ros.pipeline.config.parameters import Config
 from wbk_ros.wire.imu import ImuMessage
 
 IDENTITY_POSE = np.array((0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0))
+COVARIANCE_EVERY = 10
+"""Updates between two computations of the contacts' kinematic covariances."""
 
 
 def filter_noise(config: Config) -> FilterNoise:
@@ -57,6 +59,16 @@ class ImuBase:
         self.gyro_density = config.imu_gyro_noise
         self.warn = log_warning
         self._q = model.neutral()
+        self._q[:7] = IDENTITY_POSE
+        self._imu_M_root = (np.eye(3), np.zeros(3))
+        """(rotation, translation) of the root frame in the IMU frame."""
+        self._kinematics_noise = self.kinematics_variance * np.eye(3)
+        self._covariances = np.zeros((len(self.contact_frames), 3, 3))
+        self._all_contacts = tuple(range(len(self.contact_frames)))
+        self._until_covariances = 0
+        self._base_frame: Optional[str] = None
+        self._imu_M_base = pin.SE3.Identity()
+        """Placement of the base frame on the IMU, for `_base_frame`."""
         self.imu_frame: Optional[str] = None
         self._root_M_imu = pin.SE3.Identity()
         self.sample: Optional[tuple] = None
@@ -70,13 +82,14 @@ class ImuBase:
         self.started = False
         self.restarts = 0
         self.restart_reason = ''
-        self.last: Optional[FrameOdometry] = None
-        """The base frame's odometry of the last update."""
+        self.last: Optional[np.ndarray] = None
+        """The base frame's odometry of the last update: nav_msgs/Odometry's 85 numbers."""
+        self._values = np.zeros(ODOMETRY_VALUES)
 
     def take_imu(self, msg: ImuMessage, stamp_ns: int, base_frame: str) -> None:
         """Propagate to the sample's stamp with the sample before; hold this one (StateError)."""
-        values = (*msg.angular_velocity, *msg.linear_acceleration)
-        if not all(math.isfinite(x) for x in values):
+        values = msg.angular_velocity + msg.linear_acceleration
+        if not math.isfinite(sum(values)):
             raise NonFiniteError('IMU angular velocity or linear acceleration is not finite')
         orientation = None
         if self.use_orientation:
@@ -93,10 +106,11 @@ class ImuBase:
             elif stamp_ns > self.time_ns:
                 self._advance(stamp_ns)
         if self.time_ns is None or stamp_ns > self.time_ns:
-            if self.time_ns is not None:
-                self.period_s = (stamp_ns - self.time_ns) * 1e-9
             self.time_ns = stamp_ns
-        self.sample = (np.array(values[:3]), np.array(values[3:]), orientation)
+        if self.imu_stamp_ns is not None and stamp_ns > self.imu_stamp_ns:
+            self.period_s = (stamp_ns - self.imu_stamp_ns) * 1e-9
+        sample = np.array(values)
+        self.sample = (sample[:3], sample[3:], orientation)
         self.imu_stamp_ns = stamp_ns
 
     def _use_frame(self, frame: str) -> None:
@@ -106,9 +120,12 @@ class ImuBase:
             self._root_M_imu = self.model.root_from_frame(frame, 'IMU frame')
         except FrameError as error:
             raise UnusableFrameError(str(error)) from None
+        imu_M_root = self._root_M_imu.inverse()
+        self._imu_M_root = (imu_M_root.rotation.copy(), imu_M_root.translation.copy())
         if self.imu_frame is not None:
             self.restart(f'the IMU frame changed to "{frame}"')
         self.imu_frame = frame
+        self._base_frame = None
 
     def _advance(self, stamp_ns: int) -> None:
         """Propagate the started filter to `stamp_ns` with the held sample."""
@@ -130,69 +147,77 @@ class ImuBase:
             return False
         if self.time_ns is not None and stamp_ns > self.time_ns:
             self._advance(stamp_ns)
-        measurements = self._measurements(state)
-        standing = {i: measurements[i] for i, contact in enumerate(stance)
-                    if contact == IN_CONTACT}
+        positions, covariances = self._measurements(state)
+        standing = np.flatnonzero(stance == IN_CONTACT)
         if not self.started:
-            self._start(measurements, standing)
+            self._start(positions, standing)
+        if len(standing) == len(positions):
+            self.filter.set_stance(self._all_contacts, positions, covariances)
         else:
-            self.filter.set_stance(standing)
-        if not (np.all(np.isfinite(self.filter.covariance))
-                and np.all(np.isfinite(self.filter.position))):
+            self.filter.set_stance(tuple(standing.tolist()), positions[standing],
+                                   covariances[standing])
+        if not math.isfinite(float(self.filter.covariance.sum() + self.filter.state.sum())):
             self.restart('the estimate was not finite')
             return False
         self._write_base(state)
         return True
 
-    def _measurements(self, state: RobotState) -> Dict[int, tuple]:
-        """Each contact's position [m] in the IMU frame and covariance from the joints' noise."""
+    def _measurements(self, state: RobotState) -> tuple:
+        """
+        Return the contacts' positions [m] in the IMU frame and their covariances [m^2].
+
+        A covariance is the joints' position noise through the contact's Jacobian, beside the
+        model's own error; the Jacobians change slowly with the joints, so they are taken
+        afresh every COVARIANCE_EVERY updates only (a pass over every joint's Jacobian costs
+        several forward passes).
+        """
         q = self._q
-        q[:7] = IDENTITY_POSE
         q[7:] = state.q[7:]
         k = self.kinematics.update(q)
-        positions = k.contact_positions()
-        imu_M_root = self._root_M_imu.inverse()
-        rotation = imu_M_root.rotation
-        out = {}
-        for i, jacobian in enumerate(self.kinematics.aligned_contact_jacobians()):
-            moved = rotation.dot(jacobian[:3, 6:])
-            covariance = (self.position_variance * moved.dot(moved.T)
-                          + self.kinematics_variance * np.eye(3))
-            out[i] = (imu_M_root.act(positions[i]), covariance)
-        return out
+        rotation, offset = self._imu_M_root
+        positions = k.contact_positions().dot(rotation.T) + offset
+        if self._until_covariances <= 0:
+            moved = rotation.dot(np.stack([jacobian[:3, 6:] for jacobian in
+                                           self.kinematics.aligned_contact_jacobians()]))
+            moved = moved.transpose(1, 0, 2)
+            self._covariances = (self.position_variance * np.matmul(moved, moved.transpose(
+                0, 2, 1)) + self._kinematics_noise)
+            self._until_covariances = COVARIANCE_EVERY
+        self._until_covariances -= 1
+        return positions, self._covariances
 
-    def _start(self, measurements: dict, standing: dict) -> None:
+    def _start(self, positions: np.ndarray, standing: np.ndarray) -> None:
         """Start at the first joint state: the root above the origin, the stance on z = 0."""
         gyro, accel, orientation = self.sample
         if orientation is not None:
             rotation = pin.Quaternion(orientation[3], *orientation[:3]).matrix()
         else:
             rotation = gravity_aligned(accel)
-        feet = standing or measurements
-        heights = [rotation.dot(y)[2] for y, _ in feet.values()]
-        below = -float(np.mean(heights)) if heights else 0.0
-        root_offset = rotation.dot(self._root_M_imu.inverse().translation)
+        feet = positions[standing] if len(standing) else positions
+        below = -float(np.mean(feet.dot(rotation.T)[:, 2])) if len(feet) else 0.0
+        root_offset = rotation.dot(self._imu_M_root[1])
         position = np.array((-root_offset[0], -root_offset[1], below))
         self.filter.start(rotation, position, yaw_known=orientation is not None)
-        for contact, measurement in standing.items():
-            self.filter.add_contact(contact, measurement)
         self.started = True
 
     def _write_base(self, state: RobotState) -> None:
-        """Write the root's pose and twist into the state; keep the base frame's odometry."""
+        """Write the base frame's pose and twist into the state, as its odometry would."""
         gyro = self.sample[0]
         variance = self.gyro_density ** 2 / self.period_s if self.period_s > 0 else 0.0
-        imu_M_root = self._root_M_imu.inverse()
-        root = frame_odometry(self.filter, gyro, imu_M_root, variance)
-        state.set_root(root.pose, root.twist, root.twist_covariance)
-        base_M = imu_M_root * self.model.root_from_frame(state.base_frame)
-        self.last = frame_odometry(self.filter, gyro, base_M, variance)
+        if state.base_frame != self._base_frame:
+            self._imu_M_base = (self._root_M_imu.inverse()
+                                * self.model.root_from_frame(state.base_frame))
+            self._base_frame = state.base_frame
+        values = odometry_values(self.filter, gyro, self._imu_M_base, variance, self._values)
+        self.last = values
+        state.set_base_values(values[[0, 1, 2, 3, 4, 5, 6, 43, 44, 45, 46, 47, 48]].tolist(),
+                              values[49:])
 
     def restart(self, reason: str) -> None:
         """Forget the estimate: the filter starts again at the next joint state."""
         self.started = False
         self.sample = None
-        self.time_ns = None
+        self.time_ns = self.imu_stamp_ns = None
         self.restarts += 1
         self.restart_reason = reason
         self.last = None

@@ -4,9 +4,10 @@
 
 from typing import NamedTuple, Optional
 
+import numpy as np
+
 from wbk_ros.core import Kinematics
 from wbk_ros.core.contacts import LegOdometry
-from wbk_ros.estimation.frame_odometry import FrameOdometry
 
 
 class UpdateResult(NamedTuple):
@@ -32,8 +33,9 @@ class UpdateResult(NamedTuple):
     """Bit i: contact i is in contact and faster than slip_threshold."""
     leg_odometry: Optional[LegOdometry]
     """Base twist [linear; angular] in base_frame with its covariance; None: no stance."""
-    base_odometry: Optional[FrameOdometry] = None
-    """The base_frame's pose and twist estimated from the IMU and legs (base_source imu)."""
+    base_odometry: Optional[np.ndarray] = None
+    """The estimated base (base_source imu) as nav_msgs/Odometry's 85 numbers: base_frame's
+    pose and its covariance in the world, its twist and covariance in base_frame."""
 
     @property
     def slipping(self) -> tuple:

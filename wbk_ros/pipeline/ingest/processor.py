@@ -250,8 +250,9 @@ class InputProcessor(ModelLife):
         self.last_joint_stamp_ns = stamp_ns
         for listener in self.listeners:
             listener.on_joints(stamp_ns)
-        if self.imu_base is not None and self.estimator is not None:
-            self.imu_base.update(self.state, stamp_ns, self.estimator.stance.states)
+        if self.imu_base is not None and self.estimator is not None and not self.imu_base.update(
+                self.state, stamp_ns, self.estimator.stance.states):
+            self.state.forget_base()
         if self.config.publish_rate > 0:
             self.pending = stamp
         elif self.ready:

@@ -1,0 +1,161 @@
+# Copyright 2026 wbk_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""base_source imu: the base estimated from the IMU and the legs, judged against the truth."""
+
+import logging
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from rclpy.serialization import serialize_message
+from support.demo_feed import (
+    CHI_SQUARE_3_99,
+    DEMO_PARAMETERS,
+    demo_processor,
+    estimates,
+    feed,
+    pose_of,
+    stamp_seconds,
+    walking_motion,
+)
+from wbk_ros.core import ConfigError
+from wbk_ros.pipeline.config.parameters import config_from_values
+
+RATE = 250.0
+
+
+@pytest.fixture(scope='module')
+def walked():
+    """Eight seconds of the demo walking, its base from a noisy, biased IMU and the legs."""
+    p, sink = demo_processor(base_source='imu')
+    truth = feed(p, walking_motion(), 0.0, 8.0, RATE)
+    return p, estimates(sink), truth
+
+
+def test_every_joint_state_after_the_first_gives_the_estimated_base(walked):
+    p, sent, truth = walked
+    assert len(sent) >= len(truth) - 2
+    assert {(msg.header.frame_id, msg.child_frame_id) for msg in sent} == {('odom', 'base_link')}
+    assert p.imu_base.restarts == 0
+
+
+def test_position_drifts_less_than_one_percent_of_the_distance_walked(walked):
+    _, sent, truth = walked
+    first, last = sent[0], sent[-1]
+    start, end = truth[stamp_seconds(first)], truth[stamp_seconds(last)]
+    align = pin.XYZQUATToSE3(start.base_pose) * pose_of(first).inverse()
+    error = (align * pose_of(last)).translation - end.base_pose[:3]
+    times = sorted(t for t in truth if t >= stamp_seconds(first))
+    path = np.array([truth[t].base_pose[:3] for t in times])
+    distance = np.sum(np.linalg.norm(np.diff(path[:, :2], axis=0), axis=1))
+    assert distance > 1.5
+    assert np.linalg.norm(error[:2]) < 0.01 * distance, (error, distance)
+
+
+def test_roll_and_pitch_hold_to_a_degree(walked):
+    _, sent, truth = walked
+    for msg in sent[len(sent) // 4::25]:
+        estimate = pose_of(msg).rotation
+        true = pin.XYZQUATToSE3(truth[stamp_seconds(msg)].base_pose).rotation
+        tilt = pin.log3(estimate.dot(true.T))
+        assert np.degrees(np.linalg.norm(tilt[:2])) < 1.0
+
+
+def test_the_velocitys_99_percent_ellipsoid_holds_its_error_in_95_percent(walked):
+    _, sent, truth = walked
+    inside = []
+    for msg in sent[len(sent) // 10:]:
+        linear = msg.twist.twist.linear
+        error = np.array((linear.x, linear.y, linear.z)) - truth[stamp_seconds(msg)].base_twist[:3]
+        covariance = np.array(msg.twist.covariance).reshape(6, 6)[:3, :3]
+        inside.append(error.dot(np.linalg.solve(covariance, error)) <= CHI_SQUARE_3_99)
+    assert np.mean(inside) >= 0.95
+
+
+def test_yaw_and_horizontal_position_variances_grow(walked):
+    _, sent, _ = walked
+    early, late = (np.array(sent[i].pose.covariance).reshape(6, 6) for i in (50, -1))
+    assert late[5, 5] > early[5, 5]
+    assert late[0, 0] > early[0, 0] and late[1, 1] > early[1, 1]
+
+
+def test_odometry_is_not_taken_under_imu():
+    p, sink = demo_processor(base_source='imu')
+    motion = walking_motion(odometry=True)
+    feed(p, motion, 0.0, 0.4, RATE)
+    reference, reference_sink = demo_processor(base_source='imu')
+    feed(reference, walking_motion(odometry=True), 0.0, 0.4, RATE, skip=('odom',))
+    assert sink.payloads('~/odometry') == reference_sink.payloads('~/odometry')
+
+
+def test_an_imu_that_falls_silent_restarts_the_filter_and_says_so(caplog):
+    p, sink = demo_processor(base_source='imu')
+    motion = walking_motion()
+    with caplog.at_level(logging.WARNING):
+        feed(p, motion, 0.0, 0.5, RATE)
+        before = len(sink.payloads('~/odometry'))
+        feed(p, motion, 0.5, 1.0, RATE, skip=('imu',))
+        silent = len(sink.payloads('~/odometry')) - before
+        assert not p.state.base_known
+        feed(p, motion, 1.0, 1.5, RATE)
+    assert p.imu_base.restarts == 1
+    assert 'base filter restarted: no IMU sample for' in caplog.text
+    assert silent <= p.config.odom_timeout * RATE + 1
+    assert len(sink.payloads('~/odometry')) - before - silent > 0.9 * RATE * 0.5
+
+
+def test_a_nan_sample_is_refused_and_counted_and_nothing_else_is_lost():
+    p, sink = demo_processor(base_source='imu')
+
+    def poisoned(topic, msg, t):
+        if topic == 'imu' and abs(t - 0.4) < 1e-9:
+            msg.angular_velocity.x = float('nan')
+        return serialize_message(msg)
+
+    feed(p, walking_motion(), 0.0, 0.8, RATE, change=poisoned)
+    assert p.health.rejected['imu_non_finite'] == 1
+    assert p.imu_base.restarts == 0
+    assert len(sink.payloads('~/odometry')) >= 0.8 * RATE - 2
+
+
+def test_an_imu_frame_moved_by_a_joint_is_refused():
+    p, sink = demo_processor(base_source='imu')
+
+    def on_the_hand(topic, msg, t):
+        if topic == 'imu':
+            msg.header.frame_id = 'l_hand'
+        return serialize_message(msg)
+
+    feed(p, walking_motion(), 0.0, 0.2, RATE, change=on_the_hand)
+    assert p.health.rejected['imu_unusable_frame'] == int(0.2 * RATE)
+    assert sink.payloads('~/odometry') == []
+
+
+def test_time_running_back_restarts_the_filter():
+    p, sink = demo_processor(base_source='imu')
+    motion = walking_motion()
+    feed(p, motion, 0.0, 0.6, RATE)
+    feed(p, walking_motion(), 0.0, 0.6, RATE)
+    assert p.imu_base.restarts >= 1
+    assert len(sink.payloads('~/odometry')) > 1.9 * 0.6 * RATE - 10
+
+
+@pytest.mark.parametrize('values, refusal', [
+    ({'base_source': 'imu'}, 'needs contact_frames'),
+    ({'base_source': 'imu', 'contact_frames': ['l_sole'], 'floating_base': False},
+     'floating base'),
+])
+def test_an_imu_base_without_what_it_needs_is_refused(values, refusal):
+    with pytest.raises(ConfigError, match=refusal):
+        config_from_values(values)
+
+
+def test_switching_to_the_imu_at_run_time_starts_the_filter():
+    p, sink = demo_processor()
+    motion = walking_motion(odometry=True, joint_velocities=True, position_noise=0.0)
+    feed(p, motion, 0.0, 0.4, RATE)
+    assert sink.payloads('~/odometry') == []
+    p.reconfigure(config_from_values({**DEMO_PARAMETERS, 'base_source': 'imu'}),
+                  {'base_source'})
+    feed(p, motion, 0.4, 0.8, RATE)
+    assert len(sink.payloads('~/odometry')) > 0.9 * 0.4 * RATE
