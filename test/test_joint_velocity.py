@@ -84,3 +84,15 @@ def test_joints_of_another_publisher_keep_their_own_stamps():
     assert np.allclose([state.v[model.joint_slots[n].idx_v] for n in legs], 1.0)
     others = [n for n in model.joint_names if n not in legs]
     assert not differ.update(state.q, state.v, state.slots_of(others), 50_000_000)
+
+
+def test_one_position_gives_no_velocity_whether_the_slots_are_a_slice_or_indices():
+    model = demo_model()
+    for names in (model.joint_names, model.joint_names[::-1]):
+        state = RobotState(model)
+        differ = JointVelocityFilter(model, 30.0)
+        slots = state.set_joints(names, np.zeros(len(names))).slots
+        assert not differ.update(state.q, state.v, slots, 0)
+        assert differ.variance(1e-3) == math.inf
+        state.set_joints(names, np.full(len(names), 0.01))
+        assert differ.update(state.q, state.v, slots, 10_000_000)

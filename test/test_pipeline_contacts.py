@@ -233,7 +233,7 @@ def test_leg_odometry_equals_the_base_twist_that_keeps_the_feet_still(
     model = request.getfixturevalue(robot)
     rows = 6 if contact_model == 'surface' else 3
     p, sink = processor(model, contact_frames=list(feet), contact_model=contact_model,
-                        publish_leg_odometry=True)
+                        publish_leg_odometry=True, joint_velocity_noise=0.0)
     rng = np.random.default_rng(5)
     for trial in range(3):
         q, _ = random_state(model, rng)

@@ -1,11 +1,19 @@
 # Copyright 2026 wbk_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Leg odometry that borrows the angular velocity: its covariance bounds its error."""
+"""Leg odometry's covariance bounds its error: a borrowed angular velocity, the joints' noise."""
+from geometry_msgs.msg import TwistWithCovarianceStamped
 import numpy as np
 import pinocchio as pin
 import pytest
-from rclpy.serialization import serialize_message
+from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
+from support.demo_feed import (
+    CHI_SQUARE_3_99,
+    demo_processor,
+    feed,
+    stamp_seconds,
+    walking_motion,
+)
 from support.kinematics_reference import random_state
 from support.messages import joint_values, odometry, stamp
 from test_pipeline_contacts import leg_odometry, processor, still_feet_velocity, twist_of
@@ -89,3 +97,40 @@ def test_odometry_without_a_covariance_leaves_the_borrowed_part_unknown(solo12):
     covariance = np.array(msg.twist.covariance).reshape(6, 6)
     assert np.allclose(np.diag(covariance)[3:], UNMEASURED_VARIANCE)
     assert np.all(np.diag(covariance)[:3] > 1e3), 'the lever arm carries the unknown rotation'
+
+
+def walking_coverage(joint_velocity_noise=None, **parameters):
+    """Share of leg odometry updates, walking, whose linear error lies in the 99 % ellipsoid."""
+    rng = np.random.default_rng(4)
+
+    def noisy(topic, msg, t):
+        if topic == 'joint_states' and joint_velocity_noise is not None:
+            msg.velocity = (np.array(msg.velocity) + rng.normal(
+                scale=joint_velocity_noise, size=len(msg.velocity))).tolist()
+        return serialize_message(msg)
+
+    p, sink = demo_processor(publish_leg_odometry=True, contact_model='surface', **parameters)
+    motion = walking_motion(odometry=True, imu=False,
+                            joint_velocities=joint_velocity_noise is not None)
+    truth = feed(p, motion, 0.0, 4.0, 400.0, change=noisy)
+    inside = []
+    for data in sink.payloads('~/leg_odometry')[40:]:
+        msg = deserialize_message(data, TwistWithCovarianceStamped)
+        linear = msg.twist.twist.linear
+        error = (np.array((linear.x, linear.y, linear.z))
+                 - truth[stamp_seconds(msg)].base_twist[:3])
+        covariance = np.array(msg.twist.covariance).reshape(6, 6)[:3, :3]
+        inside.append(error.dot(np.linalg.solve(covariance, error)) <= CHI_SQUARE_3_99)
+    return np.mean(inside), len(inside)
+
+
+def test_the_99_percent_ellipsoid_holds_differenced_noisy_positions_95_percent_of_the_time():
+    share, count = walking_coverage()
+    assert count > 1500
+    assert share >= 0.95, share
+
+
+def test_the_99_percent_ellipsoid_holds_noisy_measured_velocities_95_percent_of_the_time():
+    share, count = walking_coverage(joint_velocity_noise=0.05)
+    assert count > 1500
+    assert share >= 0.95, share

@@ -148,6 +148,28 @@ def leg_odometry(stacked: np.ndarray, rows: int, v: np.ndarray,
     return LegOdometry(twist, covariance, False)
 
 
+def joint_velocity_covariance(stacked: np.ndarray, variance: np.ndarray) -> np.ndarray:
+    """
+    Return the 6 x 6 covariance the joint velocities' noise gives leg odometry's twist.
+
+    The twist is linear in the joint velocities, `x = M v_j`: `M = -A^+ B` (A the stance rows'
+    base columns, B their joint columns), its free directions (rotations about one or two
+    point contacts) replaced by the borrowed angular velocity, which the joints do not move:
+    `M = (I - N P S_omega) (-A^+ B)`. `variance` holds each joint's, in v[6:]'s order.
+    """
+    matrix, joints = stacked[:, :6], stacked[:, 6:]
+    u, singular, vt = np.linalg.svd(matrix, full_matrices=True)
+    rank = int(np.sum(singular > RANK_TOLERANCE * singular[0])) if len(singular) else 0
+    pseudo = (vt[:rank].T / singular[:rank]).dot(u[:, :rank].T)
+    mapping = -pseudo.dot(joints)
+    if rank < 6:
+        null = vt[rank:].T
+        keep = np.eye(6)
+        keep[:, 3:] -= null.dot(np.linalg.pinv(null[3:]))
+        mapping = keep.dot(mapping)
+    return (mapping * variance).dot(mapping.T)
+
+
 def _fit_borrowing(stacked: np.ndarray, v: np.ndarray, angular: Optional[np.ndarray],
                    angular_covariance: Optional[np.ndarray], twist: np.ndarray,
                    covariance: np.ndarray) -> None:

@@ -101,6 +101,8 @@ class RobotState:
         self.base_known = not model.floating_base
         self.twist_covariance: Optional[np.ndarray] = None
         """6 x 6 covariance of the base twist in the root frame, from odometry that gave it."""
+        self.velocity_variance = np.zeros(model.nv)
+        """Each joint velocity's noise variance in v's layout (the base rows 0), where known."""
         self._set_base_frame(base_frame or model.root_link)
 
     def _set_base_frame(self, base_frame: str) -> None:

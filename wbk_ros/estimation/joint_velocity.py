@@ -72,7 +72,7 @@ class JointVelocityFilter:
         step = angle - self._angle[slots]
         if len(circular):
             step[circular] = np.remainder(step[circular] + math.pi, 2 * math.pi) - math.pi
-        samples = self._samples[slots]
+        samples = self._samples[slots].copy()
         if (samples > 1).all() and (dt > 0).all():
             decay = np.exp(self._decay * dt)
             velocity = decay * self.velocity[slots] + (1.0 - decay) * step / dt
@@ -99,6 +99,10 @@ class JointVelocityFilter:
         if moving.any():
             self.period_s = float(dt[moving][0])
         return velocity
+
+    def v_indices(self, slots) -> np.ndarray:
+        """Return where the joints `slots` sit in v."""
+        return self._plan(slots)[2]
 
     def variance(self, position_noise: float) -> float:
         """Return the estimates' noise variance [(rad/s)^2] at the last sampling period."""

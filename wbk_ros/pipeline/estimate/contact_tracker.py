@@ -12,7 +12,13 @@ from typing import Optional
 import numpy as np
 
 from wbk_ros.core import Kinematics, RobotModel, RobotState
-from wbk_ros.core.contacts import contacts_above_speed, IN_CONTACT, leg_odometry, LegOdometry
+from wbk_ros.core.contacts import (
+    contacts_above_speed,
+    IN_CONTACT,
+    joint_velocity_covariance,
+    leg_odometry,
+    LegOdometry,
+)
 from wbk_ros.pipeline.config.parameters import Config
 from wbk_ros.pipeline.estimate.stance import StanceSource
 
@@ -65,6 +71,7 @@ class ContactTracker:
                 covariance = state.twist_covariance[3:, 3:]
         out = self._leg
         leg = leg_odometry(stacked, self.rows, state.v, angular, out, covariance)
+        out.covariance[:] += joint_velocity_covariance(stacked, state.velocity_variance[6:])
         to_base = state.base_from_root
         if to_base is not None:
             out.twist[:] = to_base.dot(leg.twist)

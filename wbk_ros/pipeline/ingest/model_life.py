@@ -62,6 +62,7 @@ class ModelLife:
         if self.imu_base is not None:
             self.state.forget_base()
         self.velocity_filter = self._velocity_filter(self.config)
+        self.state.velocity_variance[:] = self.config.joint_velocity_noise ** 2
         self.estimator = previous_estimator
         if not model.mass > 0:
             self.log.warning(f'model "{model.name}" has no mass (no <inertial> in its URDF): '
@@ -108,6 +109,7 @@ class ModelLife:
             self.repeats.forget_base()
         if Rebuilds.OUTPUTS in rebuilds:
             self.velocity_filter = velocity_filter
+            self.state.velocity_variance[:] = config.joint_velocity_noise ** 2
             self._take_outputs(estimator, encoder)
 
     def _imu_base(self, config: Config):

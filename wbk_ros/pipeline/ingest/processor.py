@@ -232,8 +232,11 @@ class InputProcessor(ModelLife):
         if update.unknown:
             self.health.note_unknown(update.unknown)
         if self._estimates_velocities(msg.velocities):
-            if self.velocity_filter.update(state.q, state.v, update.slots, stamp_ns):
+            velocities = self.velocity_filter
+            if velocities.update(state.q, state.v, update.slots, stamp_ns):
                 state.velocities_estimated(update.slots)
+                state.velocity_variance[velocities.v_indices(update.slots)] = velocities.variance(
+                    self.config.joint_position_noise)
             if not state.joint_velocities_complete:
                 self.repeats.forget_joints()
         else:
