@@ -20,6 +20,7 @@ from support.demo_feed import (
 )
 from wbk_ros.core import ConfigError
 from wbk_ros.pipeline.config.parameters import config_from_values
+from wbk_ros.pipeline.health.diagnostics import diagnostics_message, OK, take_snapshot, WARN
 
 RATE = 250.0
 
@@ -159,3 +160,27 @@ def test_switching_to_the_imu_at_run_time_starts_the_filter():
                   {'base_source'})
     feed(p, motion, 0.4, 0.8, RATE)
     assert len(sink.payloads('~/odometry')) > 0.9 * 0.4 * RATE
+
+
+def test_diagnostics_report_the_estimate_and_the_estimated_velocities():
+    p, _ = demo_processor(base_source='imu')
+    feed(p, walking_motion(), 0.0, 0.5, RATE)
+    health = take_snapshot(p, 1.0)
+    assert health.base.level == OK, health.base.message
+    assert health.base.message.startswith('estimated from the IMU and 1 stance contacts')
+    assert health.base.values['imu frame'] == 'imu_link'
+    assert health.inputs.level == OK, health.inputs.message
+    estimated = health.inputs.values['joint velocities estimated from positions']
+    assert estimated.startswith(f'{len(p.model.joint_names)}: ')
+    message = diagnostics_message(health, '/wbk', None)
+    assert [status.name for status in message.status][-1] == '/wbk: base estimate'
+
+
+def test_diagnostics_say_when_the_imu_is_awaited_or_silent():
+    p, _ = demo_processor(base_source='imu')
+    health = take_snapshot(p, 1.0)
+    assert (health.base.level, health.base.message) == (WARN, 'awaiting imu')
+    feed(p, walking_motion(), 0.0, 0.2, RATE)
+    later = take_snapshot(p, 1.0, now_ns=p.health.imu.last_receipt_ns + 3_000_000_000)
+    assert later.base.level == WARN
+    assert later.base.message.startswith('no IMU sample for 3.0')

@@ -100,6 +100,11 @@ class JointVelocityFilter:
             self.period_s = float(dt[moving][0])
         return velocity
 
+    @property
+    def estimated(self) -> np.ndarray:
+        """Tell, per joint (model joint order), whether its velocity was estimated here."""
+        return self._samples > 0
+
     def v_indices(self, slots) -> np.ndarray:
         """Return where the joints `slots` sit in v."""
         return self._plan(slots)[2]

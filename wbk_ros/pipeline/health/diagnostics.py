@@ -15,6 +15,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
 from wbk_ros.core import ContactDetection
 from wbk_ros.core.contacts import IN_CONTACT, STATE_NAMES
+from wbk_ros.pipeline.health.base_status import base_status
 from wbk_ros.pipeline.health.snapshot import ProcessorSnapshot
 from wbk_ros.pipeline.ingest.processor import InputProcessor
 
@@ -44,6 +45,8 @@ class HealthSnapshot:
     contacts: Status
     compute: Status
     hardware_id: str
+    base: Optional[Status] = None
+    """The base estimate's status under base_source imu; None otherwise."""
 
 
 def take_snapshot(processor: InputProcessor, period_s: float,
@@ -53,9 +56,11 @@ def take_snapshot(processor: InputProcessor, period_s: float,
     snapshot = processor.snapshot()
     model = snapshot.model
     stale = _no_update(snapshot, period_s, now_ns)
+    base = (None if snapshot.base_filter is None
+            else Status(*base_status(snapshot, period_s, now_ns, OK, WARN)))
     return HealthSnapshot(_model(snapshot), _inputs(snapshot, period_s, now_ns),
                           stale or _contacts(snapshot), stale or _compute(snapshot),
-                          model.name if model else '')
+                          model.name if model else '', base)
 
 
 def _silent_s(snapshot: ProcessorSnapshot, period_s: float, now_ns: int) -> Optional[float]:
@@ -83,7 +88,8 @@ def _no_update(snapshot: ProcessorSnapshot, period_s: float, now_ns: int) -> Opt
     if silent is not None:
         return Status(STALE, f'no joint states for {silent:.3f} s', {})
     pairing = snapshot.odometry_age_s
-    if config.floating_base and pairing is not None and abs(pairing) > config.odom_timeout:
+    if (config.floating_base and snapshot.base_filter is None and pairing is not None
+            and abs(pairing) > config.odom_timeout):
         cause = snapshot.odometry_refused or (
             f'no odometry for {health.odometry.age_s(now_ns):.3f} s')
         side = 'older' if pairing > 0 else 'newer'
@@ -107,7 +113,8 @@ def diagnostics_message(snapshot: HealthSnapshot, node_name: str, stamp) -> Diag
                          values=[KeyValue(key=key, value=str(value))
                                  for key, value in status.values.items()])
         for part, status in (('model', snapshot.model), ('inputs', snapshot.inputs),
-                             ('contacts', snapshot.contacts), ('compute', snapshot.compute))]
+                             ('contacts', snapshot.contacts), ('compute', snapshot.compute),
+                             ('base estimate', snapshot.base)) if status is not None]
     return msg
 
 
@@ -144,6 +151,9 @@ def _inputs(snapshot: ProcessorSnapshot, period_s: float, now_ns: int) -> Status
     }
     if config.contact_detection is ContactDetection.WRENCH:
         values['wrenches rate [Hz]'] = f'{wrench_rate:.1f}'
+    if snapshot.estimated_velocities:
+        values['joint velocities estimated from positions'] = (
+            f'{len(snapshot.estimated_velocities)}: {" ".join(snapshot.estimated_velocities)}')
     values.update({f'rejected: {reason}': count
                    for reason, count in sorted(health.rejected.items())})
     values.update({f'event: {event}': count for event, count in sorted(health.events.items())
@@ -167,6 +177,8 @@ def _inputs(snapshot: ProcessorSnapshot, period_s: float, now_ns: int) -> Status
     if sent > 0 and taken < RATE_SHORTFALL * sent:
         return Status(WARN, f'joint states lost before they were taken: {taken:.0f} of '
                             f'{sent:.0f} Hz (an executor that cannot keep up?)', values)
+    if snapshot.base_filter is not None:
+        return Status(OK, 'inputs flowing', values)
     if config.floating_base and health.odometry.age_s(now_ns) > config.odom_timeout:
         return Status(WARN, 'no odometry for longer than odom_timeout', values)
     if config.floating_base and pairing is not None and abs(pairing) > config.odom_timeout:

@@ -42,6 +42,24 @@ class ContactsSnapshot:
 
 
 @dataclass(frozen=True)
+class BaseFilterSnapshot:
+    """The base filter under base_source imu."""
+
+    imu_frame: Optional[str]
+    started: bool
+    restarts: int
+    restart_reason: str
+    stance_contacts: int
+    """Contacts the filter holds (standing)."""
+    gyro_bias: tuple
+    accel_bias: tuple
+    position_std: tuple
+    """Standard deviation [m] of x, y, z (ROS pose covariance); () before the start."""
+    yaw_std: Optional[float]
+    """Standard deviation [rad] of the yaw; None before the start."""
+
+
+@dataclass(frozen=True)
 class ProcessorSnapshot:
     """Model, inputs and contacts as the processor holds them."""
 
@@ -66,6 +84,10 @@ class ProcessorSnapshot:
     """Receipt time of the last update's joint state (steady clock; log time in wbk_bag)."""
     contacts: Optional[ContactsSnapshot]
     """None without a configured model or without contact frames."""
+    base_filter: Optional[BaseFilterSnapshot] = None
+    """None unless base_source is imu."""
+    estimated_velocities: tuple = ()
+    """Joints whose velocities are estimated from their positions."""
 
 
 def snapshot_of(processor) -> ProcessorSnapshot:
@@ -77,7 +99,31 @@ def snapshot_of(processor) -> ProcessorSnapshot:
         _awaiting(processor), state.joints_without_velocity if state is not None else (),
         processor.odometry_age_s(), _refusing(processor), processor.odometry_refusal,
         processor.last_update_ns,
-        _contacts_snapshot(processor))
+        _contacts_snapshot(processor), _base_filter_snapshot(processor),
+        _estimated_velocities(processor))
+
+
+def _estimated_velocities(processor) -> tuple:
+    velocities, model = processor.velocity_filter, processor.model
+    if velocities is None or model is None:
+        return ()
+    return tuple(name for name, estimated in zip(model.joint_names, velocities.estimated)
+                 if estimated)
+
+
+def _base_filter_snapshot(processor) -> Optional[BaseFilterSnapshot]:
+    base = processor.imu_base
+    if base is None:
+        return None
+    ekf, odometry = base.filter, base.last
+    position_std, yaw_std = (), None
+    if base.started and odometry is not None:
+        pose_covariance = odometry[7:43].reshape(6, 6)
+        position_std = tuple(np.sqrt(np.maximum(np.diag(pose_covariance)[:3], 0.0)).tolist())
+        yaw_std = float(np.sqrt(max(pose_covariance[5, 5], 0.0)))
+    return BaseFilterSnapshot(base.imu_frame, base.started, base.restarts, base.restart_reason,
+                              len(ekf.contact_ids), tuple(ekf.gyro_bias.tolist()),
+                              tuple(ekf.accel_bias.tolist()), position_std, yaw_std)
 
 
 def _refusing(processor) -> Optional[str]:
@@ -98,7 +144,7 @@ def _awaiting(processor) -> tuple:
     if missing and processor.config.require_all_joints:
         awaited.append(f'joint_states for {len(missing)} joints: {" ".join(missing)}')
     if not state.base_known:
-        awaited.append('odom')
+        awaited.append('odom' if processor.imu_base is None else 'imu and a base estimate')
     return tuple(awaited)
 
 
