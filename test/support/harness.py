@@ -14,7 +14,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.experimental import EventsExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from sensor_msgs.msg import JointState
+from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Float64MultiArray, String
 
 from wbk_ros.node import WbkNode
@@ -36,6 +36,9 @@ class EventCounter(ProcessorListener):
 
     def on_base(self, stamp_ns: int) -> None:
         self.counts['base'] += 1
+
+    def on_imu(self, stamp_ns: int) -> None:
+        self.counts['imu'] += 1
 
     def on_joints(self, stamp_ns: int) -> None:
         self.counts['joints'] += 1
@@ -75,6 +78,7 @@ class Harness:
         self.pub_joints = t.create_publisher(JointState, 'joint_states', 10)
         self.pub_joints_b = None
         self.pub_odom = t.create_publisher(Odometry, 'odom', 10)
+        self.pub_imu = t.create_publisher(Imu, 'imu', 10)
         self.pub_description = t.create_publisher(String, 'robot_description', LATCHED)
         t.create_subscription(PoseArray, 'wbk/link_poses', self.received['poses'].append, 100)
         t.create_subscription(Float64MultiArray, 'wbk/contact_residual',

@@ -61,6 +61,7 @@ def parse_args(argv: list) -> RunSettings:
     parser.add_argument('--urdf', type=Path, help='URDF file (sets urdf_path)')
     parser.add_argument('--joint-states', help='JointState topic (default <ns>/joint_states)')
     parser.add_argument('--odom', help='Odometry topic (default <ns>/odom)')
+    parser.add_argument('--imu', help='Imu topic, under base_source imu (default <ns>/imu)')
     parser.add_argument('--wrench-prefix', metavar='PREFIX',
                         help='contact wrenches on PREFIX/<frame token>/wrench '
                              '(default <ns>/contacts)')

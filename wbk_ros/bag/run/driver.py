@@ -22,8 +22,8 @@ from wbk_ros.bag.output.writers import bag_writer
 from wbk_ros.bag.report import run_report as report
 from wbk_ros.bag.run.events import RunEvents
 from wbk_ros.bag.run.plan import (
-    all_wrenches_recorded, config_of, input_topics, INPUT_TYPES, parameter_values, Refused,
-    start_model, wrench_fallback, wrench_topics)
+    all_wrenches_recorded, config_of, imu_base_by_itself, input_topics, INPUT_TYPES,
+    parameter_values, Refused, start_model, wrench_fallback, wrench_topics)
 from wbk_ros.bag.run.progress import progress_bar
 from wbk_ros.bag.run.settings import RunSettings
 from wbk_ros.core import ModelError
@@ -104,6 +104,9 @@ class BagRun:
         except BagError as error:
             raise Refused(str(error)) from None
         available = bag.topics()
+        values, imu_notes = imu_base_by_itself(options, values, available)
+        notes += imu_notes
+        config = config_of(values)
         if ('contact_detection' not in values
                 and all_wrenches_recorded(options, config, available)):
             values['contact_detection'] = 'wrench'
@@ -131,8 +134,11 @@ class BagRun:
     def process(self) -> Optional[BagDamage]:
         """Feed every input message to the pipeline; the damage that stopped it, if any."""
         handlers = {self.topics['joint_states']: self._joint_state,
-                    self.topics['odom']: self._odometry,
                     self.topics['robot_description']: self._description}
+        if 'odom' in self.topics:
+            handlers[self.topics['odom']] = self._odometry
+        else:
+            handlers[self.topics['imu']] = self._imu
         for topic, frame in self.wrenches.items():
             handlers[topic] = self._wrench_handler(frame)
         copies = {} if not self.options.no_copy_inputs else None
@@ -236,6 +242,9 @@ class BagRun:
 
     def _odometry(self, message: BagMessage) -> None:
         self.processor.on_odometry(message.data, message.log_ns)
+
+    def _imu(self, message: BagMessage) -> None:
+        self.processor.on_imu(message.data, message.log_ns)
 
     def _wrench_handler(self, frame: str):
         on_wrench = self.processor.on_wrench

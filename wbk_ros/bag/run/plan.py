@@ -17,7 +17,7 @@ from wbk_ros.pipeline.config.parameters import Config, config_from_values
 from wbk_ros.pipeline.encode.topic_names import topic_token, wrench_topic
 
 INPUT_TYPES = {'joint_states': 'sensor_msgs/msg/JointState', 'odom': 'nav_msgs/msg/Odometry',
-               'robot_description': 'std_msgs/msg/String'}
+               'imu': 'sensor_msgs/msg/Imu', 'robot_description': 'std_msgs/msg/String'}
 WRENCH_TYPE = 'geometry_msgs/msg/WrenchStamped'
 
 
@@ -80,14 +80,42 @@ def config_of(values: dict) -> Config:
         raise Refused(str(error)) from None
 
 
+def topic_names(options: RunSettings) -> dict:
+    """Return the topic each input is read from: the option naming it, else <ns>/<input>."""
+    namespace = options.namespace
+    return {'joint_states': options.joint_states or resolve('joint_states', namespace, 'wbk'),
+            'odom': options.odom or resolve('odom', namespace, 'wbk'),
+            'imu': options.imu or resolve('imu', namespace, 'wbk'),
+            'robot_description': resolve('robot_description', namespace, 'wbk')}
+
+
+def imu_base_by_itself(options: RunSettings, values: dict, available: dict) -> tuple:
+    """
+    Return (values, notes): base_source imu where a floating base has no odometry but an IMU.
+
+    As with wrenches, only where base_source is not set: the bag holds no odometry topic and
+    holds an Imu topic.
+    """
+    if 'base_source' in values or not config_of(values).floating_base:
+        return values, ()
+    topics = topic_names(options)
+    if topics['odom'] in available or available.get(topics['imu']) != INPUT_TYPES['imu']:
+        return values, ()
+    return {**values, 'base_source': 'imu'}, (
+        f'base_source: imu (the bag has {topics["imu"]} and no {topics["odom"]}: the base is '
+        'estimated from the IMU and the stance legs)',)
+
+
 def input_topics(options: RunSettings, config: Config, available: dict) -> dict:
     """Return the topics read for each input, checked against what the bag has."""
-    topics = {'joint_states': options.joint_states or resolve('joint_states', options.namespace,
-                                                              'wbk'),
-              'odom': options.odom or resolve('odom', options.namespace, 'wbk'),
-              'robot_description': resolve('robot_description', options.namespace, 'wbk')}
+    topics = topic_names(options)
     listing = ', '.join(f'{topic} ({kind})' for topic, kind in sorted(available.items()))
-    needed = ['joint_states'] + (['odom'] if config.floating_base else [])
+    base = 'imu' if config.base_source == 'imu' else 'odom'
+    needed = ['joint_states'] + ([base] if config.floating_base else [])
+    if base == 'imu':
+        del topics['odom']
+    else:
+        del topics['imu']
     for role in needed:
         if topics[role] not in available:
             raise Refused(f'the bag has no {role} topic "{topics[role]}"; it has: '

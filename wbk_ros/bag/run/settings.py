@@ -20,6 +20,7 @@ class RunSettings:
     urdf: Optional[Path] = None
     joint_states: Optional[str] = None
     odom: Optional[str] = None
+    imu: Optional[str] = None
     wrench_prefix: Optional[str] = None
     """Where the contact wrenches are: PREFIX/<token>/wrench (default <ns>/contacts)."""
     namespace: str = ''

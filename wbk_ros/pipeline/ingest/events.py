@@ -20,6 +20,9 @@ class ProcessorListener:
     def on_base(self, stamp_ns: int) -> None:
         """Take note: odometry was taken, the held base is that of `stamp_ns`."""
 
+    def on_imu(self, stamp_ns: int) -> None:
+        """Take note: an IMU sample was taken into the base filter (base_source imu)."""
+
     def on_joints(self, stamp_ns: int) -> None:
         """Take note: a joint state was taken into the held state (an update may follow)."""
 

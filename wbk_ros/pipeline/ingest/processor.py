@@ -166,6 +166,9 @@ class InputProcessor(ModelLife):
             imu_base.take_imu(msg, stamp_ns, state.base_frame)
         except StateError as error:
             self._reject(f'imu_{error.reason}', f'IMU refused: {error}')
+            return
+        for listener in self.listeners:
+            listener.on_imu(stamp_ns)
 
     def _refuse_odometry(self, reason: str, cause: str) -> None:
         self.odometry_refusal = f'odometry refused: {cause}'
