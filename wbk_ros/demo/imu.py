@@ -9,7 +9,7 @@ its world velocity, 0.1 ms either side). Each axis then gets a bias (a turn-on v
 random walk) and white noise, of the densities a datasheet gives (ImuNoise).
 """
 
-from typing import NamedTuple, Optional
+from typing import Callable, NamedTuple, Optional
 
 import numpy as np
 import pinocchio as pin
@@ -36,20 +36,12 @@ class ImuSample(NamedTuple):
     true_specific_force: np.ndarray
 
 
-class SimulatedImu:
-    """The demo's IMU: `sample(t)` at increasing times gives noisy, biased measurements."""
+class GaitImuTruth:
+    """What an ideal IMU on the demo's imu_link reads as the stepping gait moves it."""
 
-    def __init__(self, gait: SteppingGait, noise: ImuNoise = MEMS_IMU, seed: int = 0,
-                 ideal: bool = False):
+    def __init__(self, gait: SteppingGait):
         self.gait = gait
-        self.noise = noise
-        self.ideal = ideal
-        """No bias and no noise: the truth alone."""
-        self._rng = np.random.default_rng(seed)
-        self.gyro_bias = self._rng.normal(scale=TURN_ON_GYRO_BIAS, size=3)
-        self.accel_bias = self._rng.normal(scale=TURN_ON_ACCEL_BIAS, size=3)
         self._base_M_imu = gait.model.root_from_frame(IMU_FRAME)
-        self._last_t: Optional[float] = None
 
     def _world_motion(self, t: float) -> tuple:
         """World rotation of the IMU, its world angular and linear velocity at time t."""
@@ -61,13 +53,29 @@ class SimulatedImu:
         linear = rotation.dot(sample.base_twist[:3]) + np.cross(angular, lever)
         return rotation.dot(self._base_M_imu.rotation), angular, linear
 
-    def truth(self, t: float) -> tuple:
+    def __call__(self, t: float) -> tuple:
         """Return the true angular velocity and specific force in the IMU frame at time t."""
         rotation, angular, _ = self._world_motion(t)
         before = self._world_motion(t - DIFFERENCE_STEP)[2]
         after = self._world_motion(t + DIFFERENCE_STEP)[2]
         acceleration = (after - before) / (2 * DIFFERENCE_STEP)
         return rotation.T.dot(angular), rotation.T.dot(acceleration - GRAVITY)
+
+
+class SimulatedImu:
+    """A MEMS IMU: `sample(t)` at increasing times gives noisy, biased measurements."""
+
+    def __init__(self, truth: Callable[[float], tuple], noise: ImuNoise = MEMS_IMU,
+                 seed: int = 0, ideal: bool = False):
+        """`truth(t)` gives the ideal (angular velocity, specific force) in the IMU frame."""
+        self.truth = truth
+        self.noise = noise
+        self.ideal = ideal
+        """No bias and no noise: the truth alone."""
+        self._rng = np.random.default_rng(seed)
+        self.gyro_bias = self._rng.normal(scale=TURN_ON_GYRO_BIAS, size=3)
+        self.accel_bias = self._rng.normal(scale=TURN_ON_ACCEL_BIAS, size=3)
+        self._last_t: Optional[float] = None
 
     def sample(self, t: float) -> ImuSample:
         """Measure at time t [s] (after the last sample's)."""

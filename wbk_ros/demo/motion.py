@@ -12,7 +12,7 @@ from sensor_msgs.msg import JointState
 
 from wbk_ros.core import RobotModel
 from wbk_ros.demo.gait import GaitSample, SteppingGait
-from wbk_ros.demo.imu import SimulatedImu
+from wbk_ros.demo.imu import GaitImuTruth, SimulatedImu
 from wbk_ros.demo.messages import (
     fill_imu,
     fill_messages,
@@ -51,7 +51,8 @@ class DemoMotion:
         self.options = options
         stride, turn = (WALK_STRIDE, WALK_TURN) if options.walk else (0.0, 0.0)
         self.gait = SteppingGait(model, options.slip_step, options.with_efforts, stride, turn)
-        self.imu = SimulatedImu(self.gait, seed=options.seed) if options.imu else None
+        self.imu = (SimulatedImu(GaitImuTruth(self.gait), seed=options.seed) if options.imu
+                    else None)
         self._rng = np.random.default_rng(options.seed + 1)
         self.odometry = Odometry()
         self.odometry.header.frame_id, self.odometry.child_frame_id = 'odom', model.root_link
