@@ -145,8 +145,8 @@ def run_processor(model: RobotModel, motion, parameters: dict, seconds: float) -
                 processor.on_wrench(msg.header.frame_id, data)
             else:
                 routes[topic](data)
-        truth[(stamp.sec, stamp.nanosec)] = (motion.last.base_pose.copy(),
-                                              motion.last.base_twist.copy())
+        true = motion.last
+        truth[(stamp.sec, stamp.nanosec)] = (true.base_pose.copy(), true.base_twist.copy())
     return sink, truth
 
 
@@ -158,7 +158,7 @@ def coverage(errors: list, covariances: list) -> float:
 
 
 def judged(sink, truth: dict, seconds: float) -> dict:
-    """The field's figures of one run: drift, yaw drift, velocity RMS, coverages."""
+    """Return the field's figures of one run: drift, yaw drift, velocity RMS, coverages."""
     estimates = [deserialize_message(d, Odometry) for d in sink.payloads('~/odometry')]
     stamps = [(m.header.stamp.sec, m.header.stamp.nanosec) for m in estimates]
     poses = [_pose(m) for m in estimates]
@@ -174,8 +174,8 @@ def judged(sink, truth: dict, seconds: float) -> dict:
                        for m, s in zip(estimates[skip:], stamps[skip:])]
     velocity_covariances = [np.array(m.twist.covariance).reshape(6, 6)[:3, :3]
                             for m in estimates[skip:]]
-    legs = [deserialize_message(d, TwistWithCovarianceStamped)
-            for d in sink.payloads('~/leg_odometry')][skip:]
+    legs = [deserialize_message(data, TwistWithCovarianceStamped)
+            for data in sink.payloads('~/leg_odometry')][skip:]
     leg_errors = [_linear(m) - truth[(m.header.stamp.sec, m.header.stamp.nanosec)][1][:3]
                   for m in legs]
     leg_covariances = [np.array(m.twist.covariance).reshape(6, 6)[:3, :3] for m in legs]
@@ -203,7 +203,7 @@ def _linear(msg) -> np.ndarray:
 
 
 def step_costs() -> dict:
-    """us per propagation and per correction of the filter with 2 and 4 stance contacts."""
+    """Time a propagation and a correction [us] of the filter with 2 and 4 stance contacts."""
     figures = {}
     rng = np.random.default_rng(0)
     for contacts in (2, 4):
@@ -222,7 +222,7 @@ def step_costs() -> dict:
 
 
 def node_cpu(serialized: list, imu: bool) -> float:
-    """wbk_node's CPU share fed the trot at CPU_RATE: IMU, or odometry, beside the same joints."""
+    """Return wbk_node's CPU share fed the trot at CPU_RATE: IMU or odometry, the same joints."""
     parameters = {**QUADRUPED, 'base_source': 'imu' if imu else 'odometry',
                   'markers_rate': 0.0}
     command = [str(Path(sys.executable).parent / 'wbk_node'), '--ros-args',
@@ -272,7 +272,7 @@ def _publish(publishers: dict, instants: list) -> None:
 
 
 def trot_instants(model: RobotModel, imu: bool, seconds: float) -> list:
-    """The trot at CPU_RATE as serialized (topic, bytes) per instant."""
+    """Return the trot at CPU_RATE as serialized (topic, bytes) per instant."""
     motion = TrotMessages(model, odometry=not imu)
     return [[(topic, serialize_message(msg)) for topic, msg in
              motion.messages(k / CPU_RATE, stamp_of(1.0 + k / CPU_RATE))]
@@ -280,7 +280,7 @@ def trot_instants(model: RobotModel, imu: bool, seconds: float) -> list:
 
 
 def estimation_stage(seconds: float = SECONDS) -> dict:
-    """Every figure of the stage, by robot, with the cost."""
+    """Return every figure of the stage, by robot, with the cost."""
     solo12 = RobotModel.from_file(robot_urdf(SOLO12))
     report = {'seconds': seconds, 'rate_hz': RATE, 'targets': TARGETS}
     sink, truth = run_processor(RobotModel.from_file(DEMO_URDF), humanoid_motion(), HUMANOID,

@@ -124,7 +124,7 @@ class TrotGait:
         return level.act(self._nominal[foot])
 
     def sample(self, t: float) -> TrotSample:
-        """The trot's state at time t [s]."""
+        """Return the trot's state at time t [s]."""
         base, velocity, angular, acceleration = self._base_motion(t)
         rotation = base.rotation
         targets = [self._foot_target(i, t) for i in range(len(FEET))]
