@@ -253,7 +253,8 @@ def test_the_compiled_odometry_equals_numpys():
     ekf = a_filter(contacts=2, seed=9)
     imu_M_base = pin.SE3(pin.exp3(np.array([0.3, -0.2, 2.5])), np.array([0.05, -0.1, 0.2]))
     gyro = np.array([0.3, -0.2, 0.5])
-    compiled = module.odometry_values(ekf, gyro, imu_M_base, 1e-3, np.zeros(85))
+    compiled = module.odometry_values(ekf, gyro, module.placement_values(imu_M_base), 1e-3,
+                                      np.zeros(85))
     reference = module.frame_odometry(ekf, gyro, imu_M_base, 1e-3)
     assert np.allclose(compiled[:7], reference.pose, atol=1e-12)
     assert np.allclose(compiled[7:43], reference.pose_covariance.reshape(-1), atol=1e-12)

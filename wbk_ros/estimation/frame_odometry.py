@@ -33,13 +33,17 @@ def placement_values(placement: pin.SE3) -> np.ndarray:
     return np.concatenate((placement.rotation.reshape(-1), placement.translation))
 
 
-def odometry_values(ekf: ContactInvariantEKF, gyro: np.ndarray, imu_M_frame: pin.SE3,
+def odometry_values(ekf: ContactInvariantEKF, gyro: np.ndarray, placement: np.ndarray,
                     gyro_variance: float, out: np.ndarray) -> np.ndarray:
-    """Write frame_odometry's numbers into `out` (85) in the order Odometry holds them."""
+    """
+    Write frame_odometry's numbers into `out` (85) in the order Odometry holds them.
+
+    `placement` is imu_M_frame as placement_values gives it.
+    """
     if _invariant_ekf is not None:
-        _invariant_ekf.odometry(ekf.state, ekf.covariance, gyro, placement_values(imu_M_frame),
-                                gyro_variance, out)
+        _invariant_ekf.odometry(ekf.state, ekf.covariance, gyro, placement, gyro_variance, out)
         return out
+    imu_M_frame = pin.SE3(placement[:9].reshape(3, 3), placement[9:])
     odometry = frame_odometry(ekf, gyro, imu_M_frame, gyro_variance)
     out[:7], out[7:43] = odometry.pose, odometry.pose_covariance.reshape(-1)
     out[43:49], out[49:] = odometry.twist, odometry.twist_covariance.reshape(-1)

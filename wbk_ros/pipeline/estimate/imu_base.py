@@ -19,7 +19,11 @@ from wbk_ros.core import FrameError, NonFiniteError, RobotModel, RobotState
 from wbk_ros.core.contacts import IN_CONTACT
 from wbk_ros.core.errors import UnusableFrameError
 from wbk_ros.core.kinematics import WholeBodyKinematics
-from wbk_ros.estimation.frame_odometry import ODOMETRY_VALUES, odometry_values
+from wbk_ros.estimation.frame_odometry import (
+    ODOMETRY_VALUES,
+    odometry_values,
+    placement_values,
+)
 from wbk_ros.estimation.invariant_ekf import ContactInvariantEKF
 from wbk_ros.estimation.noise import FilterNoise, ImuNoise
 from wbk_ros.estimation.so3 import gravity_aligned
@@ -67,8 +71,12 @@ class ImuBase:
         self._all_contacts = tuple(range(len(self.contact_frames)))
         self._until_covariances = 0
         self._base_frame: Optional[str] = None
-        self._imu_M_base = pin.SE3.Identity()
-        """Placement of the base frame on the IMU, for `_base_frame`."""
+        self._placements: tuple = ()
+        """Placements (placement_values) of the root and of `_base_frame` on the IMU; the same
+        object twice where the base frame is the root."""
+        self._root_values = np.zeros(ODOMETRY_VALUES)
+        self._stances: dict = {}
+        """Stance bytes -> (standing contacts, their rows or None for all)."""
         self.imu_frame: Optional[str] = None
         self._root_M_imu = pin.SE3.Identity()
         self.sample: Optional[tuple] = None
@@ -148,19 +156,29 @@ class ImuBase:
         if self.time_ns is not None and stamp_ns > self.time_ns:
             self._advance(stamp_ns)
         positions, covariances = self._measurements(state)
-        standing = np.flatnonzero(stance == IN_CONTACT)
+        standing, rows = self._standing(stance)
         if not self.started:
-            self._start(positions, standing)
-        if len(standing) == len(positions):
-            self.filter.set_stance(self._all_contacts, positions, covariances)
+            self._start(positions, rows)
+        if rows is None:
+            self.filter.set_stance(standing, positions, covariances)
         else:
-            self.filter.set_stance(tuple(standing.tolist()), positions[standing],
-                                   covariances[standing])
-        if not math.isfinite(float(self.filter.covariance.sum() + self.filter.state.sum())):
+            self.filter.set_stance(standing, positions[rows], covariances[rows])
+        ekf = self.filter
+        if not math.isfinite(float(ekf.state.sum()) + float(ekf.covariance.trace())):
             self.restart('the estimate was not finite')
             return False
         self._write_base(state)
         return True
+
+    def _standing(self, stance: np.ndarray) -> tuple:
+        """Return (the standing contacts, their rows; None for all) of a stance, kept by value."""
+        key = stance.tobytes()
+        known = self._stances.get(key)
+        if known is None:
+            rows = np.flatnonzero(stance == IN_CONTACT)
+            known = self._stances[key] = (tuple(rows.tolist()),
+                                          None if len(rows) == len(stance) else rows)
+        return known
 
     def _measurements(self, state: RobotState) -> tuple:
         """
@@ -186,14 +204,14 @@ class ImuBase:
         self._until_covariances -= 1
         return positions, self._covariances
 
-    def _start(self, positions: np.ndarray, standing: np.ndarray) -> None:
+    def _start(self, positions: np.ndarray, standing: Optional[np.ndarray]) -> None:
         """Start at the first joint state: the root above the origin, the stance on z = 0."""
         gyro, accel, orientation = self.sample
         if orientation is not None:
             rotation = pin.Quaternion(orientation[3], *orientation[:3]).matrix()
         else:
             rotation = gravity_aligned(accel)
-        feet = positions[standing] if len(standing) else positions
+        feet = positions if standing is None or not len(standing) else positions[standing]
         below = -float(np.mean(feet.dot(rotation.T)[:, 2])) if len(feet) else 0.0
         root_offset = rotation.dot(self._imu_M_root[1])
         position = np.array((-root_offset[0], -root_offset[1], below))
@@ -201,17 +219,22 @@ class ImuBase:
         self.started = True
 
     def _write_base(self, state: RobotState) -> None:
-        """Write the base frame's pose and twist into the state, as its odometry would."""
+        """Write the root's pose and twist into the state; keep the base frame's odometry."""
         gyro = self.sample[0]
         variance = self.gyro_density ** 2 / self.period_s if self.period_s > 0 else 0.0
         if state.base_frame != self._base_frame:
-            self._imu_M_base = (self._root_M_imu.inverse()
-                                * self.model.root_from_frame(state.base_frame))
+            imu_M_root = self._root_M_imu.inverse()
+            root_M_base = self.model.root_from_frame(state.base_frame)
+            root = placement_values(imu_M_root)
+            self._placements = (root, root if root_M_base.isIdentity()
+                                else placement_values(imu_M_root * root_M_base))
             self._base_frame = state.base_frame
-        values = odometry_values(self.filter, gyro, self._imu_M_base, variance, self._values)
+        root, base = self._placements
+        values = odometry_values(self.filter, gyro, base, variance, self._values)
         self.last = values
-        state.set_base_values(values[[0, 1, 2, 3, 4, 5, 6, 43, 44, 45, 46, 47, 48]].tolist(),
-                              values[49:])
+        if base is not root:
+            values = odometry_values(self.filter, gyro, root, variance, self._root_values)
+        state.set_root(values[:7], values[43:49], values[49:].reshape(6, 6).copy())
 
     def restart(self, reason: str) -> None:
         """Forget the estimate: the filter starts again at the next joint state."""
