@@ -6,7 +6,8 @@ Benchmark every stage against its floor, measured in the same run; prints a tabl
 Stages: (1) raw Pinocchio floor, (2) core update, (3) node update from callback entry to the last
 publish, (4) the lesson's numpy recursion, (5) end to end across processes against a relay,
 (6) scaling with random trees, (7) node memory growth, (8) wbk_bag over a 60 s bag against
-the copy floor, (9) a batch of 8 bags sequentially, on 2 jobs and on a local Ray instance.
+the copy floor, (9) a batch of 8 bags sequentially, on 2 jobs and on a local Ray instance,
+(10) the base estimated from the IMU and the legs (bench/estimation.py).
 """
 
 import json
@@ -25,6 +26,7 @@ os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
 os.environ.setdefault('ROS_DOMAIN_ID', str(os.getpid() % 90 + 5))
 
 import end_to_end  # noqa: E402, I100 (after the sys.path set-up)
+import estimation  # noqa: E402
 import fleet_batch  # noqa: E402
 import libraries  # noqa: E402
 import offline  # noqa: E402
@@ -490,6 +492,7 @@ def main() -> int:
     report['offline'] = offline.run(OFFLINE_SECONDS)
     report['fleet'] = fleet_batch.run()
     report['libraries'] = libraries.run()
+    report['estimation'] = estimation.estimation_stage()
     report['scaling_us_per_link'] = scaling(rng)
     report['scaling_peak_rss_gb'] = peak_rss_gb()
     print(f'{"case":<12}{"floor us":>10}{"core us":>10}{"core/fl":>9}{"node us":>10}'
@@ -517,6 +520,7 @@ def main() -> int:
     offline.print_result(report['offline'])
     fleet_batch.print_result(report['fleet'])
     libraries.print_result(report['libraries'])
+    estimation.print_stage(report['estimation'])
     print(f'node RSS growth over 100k updates (talos, 2 contacts): '
           f'{report["talos 2 contacts"]["rss_growth_mb_100k"]:.2f} MB')
     out = HERE / 'results' / 'bench.json'
