@@ -47,6 +47,8 @@ from wbk_ros.demo.imu import SimulatedImu  # noqa: E402
 from wbk_ros.demo.motion import DemoMotion, MotionOptions  # noqa: E402
 from wbk_ros.demo.trot import FEET, TrotGait  # noqa: E402
 from wbk_ros.estimation.invariant_ekf import ContactInvariantEKF  # noqa: E402
+from wbk_ros.estimation.trajectory_error import (  # noqa: E402
+    position_error, start_alignment, yaw_error)
 from wbk_ros.pipeline.config.parameters import config_from_values  # noqa: E402
 from wbk_ros.pipeline.ingest.logs import ThrottledLog  # noqa: E402
 from wbk_ros.pipeline.ingest.processor import InputProcessor  # noqa: E402
@@ -162,13 +164,12 @@ def judged(sink, truth: dict, seconds: float) -> dict:
     estimates = [deserialize_message(d, Odometry) for d in sink.payloads('~/odometry')]
     stamps = [(m.header.stamp.sec, m.header.stamp.nanosec) for m in estimates]
     poses = [_pose(m) for m in estimates]
-    align = pin.XYZQUATToSE3(truth[stamps[0]][0]) * poses[0].inverse()
+    align = start_alignment(pin.XYZQUATToSE3(truth[stamps[0]][0]), poses[0])
     path = np.array([truth[s][0][:3] for s in stamps])
     distance = float(np.sum(np.linalg.norm(np.diff(path[:, :2], axis=0), axis=1)))
-    final = align * poses[-1]
     true_final = pin.XYZQUATToSE3(truth[stamps[-1]][0])
-    error = final.translation - true_final.translation
-    yaw = pin.log3(final.rotation.dot(true_final.rotation.T))[2]
+    error = position_error(align, poses[-1], true_final)
+    yaw = yaw_error(align, poses[-1], true_final)
     skip = len(estimates) // 20
     velocity_errors = [_linear(m) - truth[s][1][:3]
                        for m, s in zip(estimates[skip:], stamps[skip:])]

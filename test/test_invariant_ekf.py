@@ -260,3 +260,16 @@ def test_the_compiled_odometry_equals_numpys():
     assert np.allclose(compiled[7:43], reference.pose_covariance.reshape(-1), atol=1e-12)
     assert np.allclose(compiled[43:49], reference.twist, atol=1e-12)
     assert np.allclose(compiled[49:], reference.twist_covariance.reshape(-1), atol=1e-12)
+
+
+def test_a_tilt_corrected_after_the_start_turns_the_estimate_about_itself(both_ways):
+    """Standing 1 m up, started 0.15 rad off in roll: the tilt heals, the position stays put."""
+    feet = np.array([[0.3, 0.2, -1.0], [0.3, -0.2, -1.0], [-0.3, 0.2, -1.0], [-0.3, -0.2, -1.0]])
+    ekf = ContactInvariantEKF()
+    ekf.start(pin.exp3(np.array([0.15, 0.0, 0.0])), np.array([0.0, 0.0, 1.0]))
+    covariances = np.repeat(1e-6 * np.eye(3)[None], 4, axis=0)
+    for _ in range(400):
+        ekf.propagate(np.zeros(3), np.array([0.0, 0.0, 9.81]), 0.005)
+        ekf.set_stance(tuple(range(4)), feet, covariances)
+    assert np.linalg.norm(pin.log3(ekf.rotation)[:2]) < 0.01
+    assert np.linalg.norm(ekf.position[:2]) < 0.01, ekf.position

@@ -15,10 +15,14 @@ from support.demo_feed import (
     estimates,
     feed,
     pose_of,
+    routes,
+    stamp_of,
     stamp_seconds,
+    START_S,
     walking_motion,
 )
 from wbk_ros.core import ConfigError
+from wbk_ros.estimation.trajectory_error import position_error, start_alignment
 from wbk_ros.pipeline.config.parameters import config_from_values
 from wbk_ros.pipeline.health.diagnostics import diagnostics_message, OK, take_snapshot, WARN
 
@@ -44,8 +48,8 @@ def test_position_drifts_less_than_one_percent_of_the_distance_walked(walked):
     _, sent, truth = walked
     first, last = sent[0], sent[-1]
     start, end = truth[stamp_seconds(first)], truth[stamp_seconds(last)]
-    align = pin.XYZQUATToSE3(start.base_pose) * pose_of(first).inverse()
-    error = (align * pose_of(last)).translation - end.base_pose[:3]
+    align = start_alignment(pin.XYZQUATToSE3(start.base_pose), pose_of(first))
+    error = position_error(align, pose_of(last), pin.XYZQUATToSE3(end.base_pose))
     times = sorted(t for t in truth if t >= stamp_seconds(first))
     path = np.array([truth[t].base_pose[:3] for t in times])
     distance = np.sum(np.linalg.norm(np.diff(path[:, :2], axis=0), axis=1))
@@ -184,3 +188,20 @@ def test_diagnostics_say_when_the_imu_is_awaited_or_silent():
     later = take_snapshot(p, 1.0, now_ns=p.health.imu.last_receipt_ns + 3_000_000_000)
     assert later.base.level == WARN
     assert later.base.message.startswith('no IMU sample for 3.0')
+
+
+def test_imu_samples_that_run_ahead_of_the_joint_states_give_the_same_estimate():
+    in_order, sink = demo_processor(base_source='imu')
+    feed(in_order, walking_motion(), 0.0, 1.0, RATE)
+    batched, batched_sink = demo_processor(base_source='imu')
+    motion, route = walking_motion(), routes(batched)
+    instants = [[(topic, serialize_message(msg)) for topic, msg in
+                 motion.messages(k / RATE, stamp_of(START_S + k / RATE))]
+                for k in range(int(RATE))]
+    for block in range(0, len(instants), 5):
+        chunk = instants[block:block + 5]
+        for topic, data in (m for instant in chunk for m in instant if m[0] == 'imu'):
+            route[topic](data)
+        for topic, data in (m for instant in chunk for m in instant if m[0] != 'imu'):
+            route[topic](data)
+    assert batched_sink.payloads('~/odometry') == sink.payloads('~/odometry')

@@ -5,7 +5,8 @@ A live status line for a running wbk_node: rate, latency, each contact's state a
 
 Given the demo's truth, it also shows how far the node's estimated base (`~/odometry`) has
 drifted from it since the estimate's first pose, as a share of the distance walked since: the
-estimate's world is the base where it started, so its first pose is aligned with the truth.
+estimate's world is the base where it started, so its start is aligned with the truth in
+position and yaw (estimation.trajectory_error).
 """
 
 import sys
@@ -19,8 +20,11 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from std_msgs.msg import Float64MultiArray, UInt8MultiArray
 
+from wbk_ros.estimation.trajectory_error import position_error, start_alignment
 from wbk_ros.node.qos import LATCHED_QOS
+from wbk_ros.wire.cdr import STAMP, STAMP_OFFSET
 from wbk_ros.wire.conversions import stamp_ns
+from wbk_ros.wire.inputs import odometry_pose
 
 STATE_WORDS = ('swing', 'STANCE', 'unknown')
 """How the line shows each contact state (0 not in contact, 1 in contact, 2 unknown)."""
@@ -52,7 +56,8 @@ class StatusMonitor(Node):
         self._alignment: Optional[tuple] = None
         """(truth_M_estimate world transform, distance walked) at the first estimate."""
         if truth is not None:
-            self.create_subscription(Odometry, f'{target}/odometry', self._on_odometry, 10)
+            self.create_subscription(Odometry, f'{target}/odometry', self._on_odometry, 10,
+                                     raw=True)
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.5, self._print, clock=self.steady)
         self.last_print_ns = self.steady.now().nanoseconds
@@ -65,20 +70,20 @@ class StatusMonitor(Node):
         rows = msg.layout.dim[1].size if len(msg.layout.dim) == 2 else 1
         self.residual = np.linalg.norm(np.asarray(msg.data).reshape(-1, max(rows, 1)), axis=1)
 
-    def _on_odometry(self, msg: Odometry) -> None:
-        known = self.truth(stamp_ns(msg.header.stamp))
+    def _on_odometry(self, data: bytes) -> None:
+        """Judge an estimate against the truth of its stamp (read from the bytes: cheap)."""
+        sec, nanosec = STAMP.unpack_from(data, STAMP_OFFSET)
+        known = self.truth(sec * 1_000_000_000 + nanosec)
         if known is None:
             return
-        pose = msg.pose.pose
-        estimate = pin.XYZQUATToSE3(np.array((
-            pose.position.x, pose.position.y, pose.position.z, pose.orientation.x,
-            pose.orientation.y, pose.orientation.z, pose.orientation.w)))
+        estimate = pin.XYZQUATToSE3(np.array(odometry_pose(data)))
         true_pose, distance = known
+        truth = pin.XYZQUATToSE3(true_pose)
         if self._alignment is None:
-            self._alignment = (pin.XYZQUATToSE3(true_pose) * estimate.inverse(), distance)
+            self._alignment = (start_alignment(truth, estimate), distance)
         align, start = self._alignment
-        error = (align * estimate).translation - true_pose[:3]
-        self.drift = (float(np.linalg.norm(error)), distance - start)
+        error = position_error(align, estimate, truth)
+        self.drift = (float(np.linalg.norm(error[:2])), distance - start)
 
     def _drift_text(self) -> str:
         if self.drift is None:

@@ -123,7 +123,9 @@ class ContactInvariantEKF:
 
         The start fixes the world: its yaw and position are the reference (variance UNSEEN);
         roll and pitch carry `initial_tilt` unless `yaw_known` says the whole orientation was
-        measured (then each axis does).
+        measured (then each axis does). These are variances of the Euclidean errors; the
+        invariant error holds them as `xi_v = e_v + [v]_x e_R`, `xi_p = e_p + [p]_x e_R`, so a
+        tilt corrected later turns the estimate about its position, not about the world origin.
         """
         noise = self.noise
         self.contact_ids = []
@@ -135,7 +137,10 @@ class ContactInvariantEKF:
         variances = [tilt, tilt, tilt if yaw_known else UNSEEN,
                      *[noise.initial_velocity ** 2] * 3, *[UNSEEN] * 3,
                      *[noise.initial_gyro_bias ** 2] * 3, *[noise.initial_accel_bias ** 2] * 3]
-        self.covariance = np.diag(variances)
+        to_invariant = np.eye(15)
+        to_invariant[VELOCITY, ROTATION] = skew(self.velocity)
+        to_invariant[POSITION, ROTATION] = skew(self.position)
+        self.covariance = (to_invariant * variances).dot(to_invariant.T)
 
     @property
     def dimension(self) -> int:

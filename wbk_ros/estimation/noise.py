@@ -34,8 +34,9 @@ class FilterNoise(NamedTuple):
     """Stance contact drift density [m/s/sqrt(Hz)]: feet that roll, sink or creep."""
     kinematics: float = 0.003
     """Contact position error [m] of the forward kinematics beyond the joints' (the model)."""
-    initial_tilt: float = 0.05
-    """Standard deviation [rad] of roll and pitch at the start (from the accelerometer)."""
+    initial_tilt: float = 0.2
+    """Standard deviation [rad] of roll and pitch at the start: the accelerometer of a robot
+    already walking reads its sway too (10 degrees and more)."""
     initial_velocity: float = 0.1
     """Standard deviation [m/s] of each base velocity component at the start."""
     initial_gyro_bias: float = 0.01

@@ -277,12 +277,21 @@ class _OdometryLayout(NamedTuple):
         return cls(len(data), data[FRAME_ID:frame_end], child_at, data[child_at:child_end],
                    values_at, (frame_id, child_frame_id))
 
+    def pose_of(self, data: bytes) -> tuple:
+        """Return the pose of `data`, laid out as this: [x y z qx qy qz qw]."""
+        return POSE_AND_TWIST.unpack_from(data, self.values_at)[:7]
+
     def matches(self, data: bytes) -> bool:
         """Tell whether `data` names the same frames, so its parts sit where these are."""
         child_at = self.child_at
         return (len(data) == self.size
                 and data[FRAME_ID:FRAME_ID + len(self.frame_id)] == self.frame_id
                 and data[child_at:child_at + len(self.child_frame_id)] == self.child_frame_id)
+
+
+def odometry_pose(data: bytes) -> tuple:
+    """Return the pose [x y z qx qy qz qw] of a serialized Odometry."""
+    return _OdometryLayout.of(data).pose_of(data)
 
 
 class OdometryReader:

@@ -9,6 +9,7 @@ writes the estimate into the held state as odometry would. The filter's body is 
 (any frame fixed to the root link); the outputs are the base frame's.
 """
 
+from collections import deque
 import math
 from typing import Callable, Optional
 
@@ -31,6 +32,8 @@ from wbk_ros.pipeline.config.parameters import Config
 from wbk_ros.wire.imu import ImuMessage
 
 IDENTITY_POSE = np.array((0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0))
+MAX_QUEUED = 64
+"""IMU samples kept ahead of the joint states; beyond, the filter runs on to the newest."""
 COVARIANCE_EVERY = 10
 """Updates between two computations of the contacts' kinematic covariances."""
 
@@ -82,11 +85,15 @@ class ImuBase:
         self.sample: Optional[tuple] = None
         """(gyro, specific force, orientation) of the last IMU sample, in the IMU frame."""
         self.period_s = 0.0
-        """Seconds between the last two IMU samples."""
+        """Seconds between the held IMU sample and the one before it."""
         self.time_ns: Optional[int] = None
         """The filter's time: the last IMU or joint stamp it was propagated to."""
         self.imu_stamp_ns: Optional[int] = None
-        """Stamp of the held IMU sample."""
+        """Stamp of the newest IMU sample."""
+        self._queue: deque = deque()
+        self._held_ns: Optional[int] = None
+        """Stamp of the held sample."""
+        """(stamp, sample) of IMU samples after the filter's time, oldest first."""
         self.started = False
         self.restarts = 0
         self.restart_reason = ''
@@ -106,20 +113,20 @@ class ImuBase:
             if not (math.isfinite(norm) and abs(norm - 1.0) < 1e-3):
                 raise NonFiniteError(f'IMU orientation is not a unit quaternion (norm {norm:g})')
         self._use_frame(msg.frame_id or base_frame)
-        if self.time_ns is not None:
-            if stamp_ns < self.time_ns - self.timeout_ns or (
-                    self.sample is not None and stamp_ns - self.time_ns > self.timeout_ns):
-                gap = (stamp_ns - self.time_ns) * 1e-9
-                self.restart(f'the IMU stamp jumped by {gap:+.3f} s')
-            elif stamp_ns > self.time_ns:
-                self._advance(stamp_ns)
-        if self.time_ns is None or stamp_ns > self.time_ns:
-            self.time_ns = stamp_ns
-        if self.imu_stamp_ns is not None and stamp_ns > self.imu_stamp_ns:
-            self.period_s = (stamp_ns - self.imu_stamp_ns) * 1e-9
+        last = self.imu_stamp_ns
+        if last is not None and abs(stamp_ns - last) > self.timeout_ns:
+            self.restart(f'the IMU stamp jumped by {(stamp_ns - last) * 1e-9:+.3f} s')
+            last = None
         sample = np.array(values)
-        self.sample = (sample[:3], sample[3:], orientation)
-        self.imu_stamp_ns = stamp_ns
+        held = (sample[:3], sample[3:], orientation)
+        self.imu_stamp_ns = stamp_ns if last is None else max(stamp_ns, last)
+        if self.time_ns is None or stamp_ns <= self.time_ns:
+            self._hold(stamp_ns, held)
+            self.time_ns = stamp_ns if self.time_ns is None else self.time_ns
+            return
+        self._queue.append((stamp_ns, held))
+        if len(self._queue) > MAX_QUEUED:
+            self._advance(self._queue[-1][0])
 
     def _use_frame(self, frame: str) -> None:
         if frame == self.imu_frame:
@@ -135,12 +142,30 @@ class ImuBase:
         self.imu_frame = frame
         self._base_frame = None
 
+    def _hold(self, stamp_ns: int, sample: tuple) -> None:
+        """Hold a sample from its stamp on; its period is the time since the one before."""
+        if self._held_ns is not None and stamp_ns > self._held_ns:
+            self.period_s = (stamp_ns - self._held_ns) * 1e-9
+        self._held_ns, self.sample = stamp_ns, sample
+
     def _advance(self, stamp_ns: int) -> None:
-        """Propagate the started filter to `stamp_ns` with the held sample."""
-        if self.started and self.sample is not None:
-            gyro, accel, _ = self.sample
-            self.filter.propagate(gyro, accel, (stamp_ns - self.time_ns) * 1e-9)
-        self.time_ns = stamp_ns
+        """
+        Propagate the filter to `stamp_ns` through the queued samples up to it, in stamp order.
+
+        Each sample is held from its stamp to the next one's (or to `stamp_ns`): samples that
+        came before a joint state of an earlier stamp wait for it, so the legs correct the
+        filter at their own instant whatever order the inputs arrived in.
+        """
+        queue, ekf = self._queue, self.filter
+        while queue and queue[0][0] <= stamp_ns:
+            stamp, held = queue.popleft()
+            if self.started and stamp > self.time_ns:
+                ekf.propagate(self.sample[0], self.sample[1], (stamp - self.time_ns) * 1e-9)
+                self.time_ns = stamp
+            self._hold(stamp, held)
+        if self.started and stamp_ns > self.time_ns:
+            ekf.propagate(self.sample[0], self.sample[1], (stamp_ns - self.time_ns) * 1e-9)
+        self.time_ns = max(self.time_ns, stamp_ns)
 
     def update(self, state: RobotState, stamp_ns: int, stance: np.ndarray) -> bool:
         """
@@ -153,7 +178,7 @@ class ImuBase:
         if stamp_ns - self.imu_stamp_ns > self.timeout_ns:
             self.restart(f'no IMU sample for {(stamp_ns - self.imu_stamp_ns) * 1e-9:.3f} s')
             return False
-        if self.time_ns is not None and stamp_ns > self.time_ns:
+        if self.time_ns is not None:
             self._advance(stamp_ns)
         positions, covariances = self._measurements(state)
         standing, rows = self._standing(stance)
@@ -240,7 +265,8 @@ class ImuBase:
         """Forget the estimate: the filter starts again at the next joint state."""
         self.started = False
         self.sample = None
-        self.time_ns = self.imu_stamp_ns = None
+        self.time_ns = self.imu_stamp_ns = self._held_ns = None
+        self._queue.clear()
         self.restarts += 1
         self.restart_reason = reason
         self.last = None
