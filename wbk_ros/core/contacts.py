@@ -155,19 +155,26 @@ def joint_velocity_covariance(stacked: np.ndarray, variance: np.ndarray) -> np.n
     The twist is linear in the joint velocities, `x = M v_j`: `M = -A^+ B` (A the stance rows'
     base columns, B their joint columns), its free directions (rotations about one or two
     point contacts) replaced by the borrowed angular velocity, which the joints do not move:
-    `M = (I - N P S_omega) (-A^+ B)`. `variance` holds each joint's, in v[6:]'s order.
+    `M = (I - N P S_omega) (-A^+ B)`. `variance` holds each joint's, in v[6:]'s order. Where
+    the rows fix the whole twist (the usual stance) A^+ is `(A^T A)^-1 A^T`, a 6 x 6 solve.
     """
     matrix, joints = stacked[:, :6], stacked[:, 6:]
+    spread = (joints * variance).dot(joints.T)
+    """B Sigma B^T: the noise of the stance rows' joint part."""
+    if len(stacked) >= 6:
+        normal = eigenpy.LLT(matrix.T.dot(matrix))
+        if normal.rcond() > RANK_TOLERANCE:
+            pseudo = normal.solve(matrix.T)
+            return pseudo.dot(spread).dot(pseudo.T)
     u, singular, vt = np.linalg.svd(matrix, full_matrices=True)
     rank = int(np.sum(singular > RANK_TOLERANCE * singular[0])) if len(singular) else 0
     pseudo = (vt[:rank].T / singular[:rank]).dot(u[:, :rank].T)
-    mapping = -pseudo.dot(joints)
     if rank < 6:
         null = vt[rank:].T
         keep = np.eye(6)
         keep[:, 3:] -= null.dot(np.linalg.pinv(null[3:]))
-        mapping = keep.dot(mapping)
-    return (mapping * variance).dot(mapping.T)
+        pseudo = keep.dot(pseudo)
+    return pseudo.dot(spread).dot(pseudo.T)
 
 
 def _fit_borrowing(stacked: np.ndarray, v: np.ndarray, angular: Optional[np.ndarray],
