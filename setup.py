@@ -23,7 +23,8 @@ setup(
         ('share/' + PACKAGE + '/config', glob('config/*')),
     ],
     ext_modules=[Extension(f'{PACKAGE}.{folder}.{name}', [f'wbk_ros/{folder}/{name}.c'],
-                           depends=['wbk_ros/core/_buffers.h'], extra_compile_args=['-O2'])
+                           depends=['wbk_ros/core/_buffers.h', 'wbk_ros/core/_cholesky.h'],
+                           extra_compile_args=['-O2'])
                  for folder, name in (('core', '_merge'), ('core', '_placements'),
                                       ('core', '_stance'), ('estimation', '_invariant_ekf'))],
     install_requires=['setuptools'],

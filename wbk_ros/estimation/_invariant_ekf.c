@@ -15,6 +15,7 @@
  */
 
 #include "../core/_buffers.h"
+#include "../core/_cholesky.h"
 
 #include <math.h>
 #include <string.h>
@@ -290,47 +291,6 @@ static PyObject *propagate(PyObject *module, PyObject *const *args, Py_ssize_t n
     propagate_state(x, contacts, views[0].buf, noise, dt);
     release_buffers(views, 4);
     Py_RETURN_NONE;
-}
-
-static int cholesky(int n, double *a)
-{
-    for (int j = 0; j < n; ++j) {
-        double pivot = a[j * n + j];
-        for (int k = 0; k < j; ++k) {
-            pivot -= a[j * n + k] * a[j * n + k];
-        }
-        if (!(pivot > 0.0)) {
-            return -1;
-        }
-        pivot = sqrt(pivot);
-        a[j * n + j] = pivot;
-        for (int i = j + 1; i < n; ++i) {
-            double sum = a[i * n + j];
-            for (int k = 0; k < j; ++k) {
-                sum -= a[i * n + k] * a[j * n + k];
-            }
-            a[i * n + j] = sum / pivot;
-        }
-    }
-    return 0;
-}
-
-static void cholesky_solve(int n, const double *l, double *b)
-{
-    for (int i = 0; i < n; ++i) {
-        double sum = b[i];
-        for (int k = 0; k < i; ++k) {
-            sum -= l[i * n + k] * b[k];
-        }
-        b[i] = sum / l[i * n + i];
-    }
-    for (int i = n - 1; i >= 0; --i) {
-        double sum = b[i];
-        for (int k = i + 1; k < n; ++k) {
-            sum -= l[k * n + i] * b[k];
-        }
-        b[i] = sum / l[i * n + i];
-    }
 }
 
 /* X <- exp(-xi) X, b <- b - zeta, for the error estimate xi. */

@@ -180,3 +180,31 @@ class CdrWriter:
     def float64s_at(self, offset: int, values) -> None:
         """Overwrite float64 values appended before, from byte `offset`."""
         self.data[offset:offset + 8 * len(values)] = doubles(len(values)).pack(*values)
+
+
+class HeaderFrame:
+    """A stamped message's header frame_id, found again where the last message had it."""
+
+    def __init__(self, what: str):
+        self.what = what
+        """The message type, for refusals."""
+        self.frame_id = ''
+        self.values_at = 0
+        """Where the float64 fields after the frame begin."""
+        self._bytes = b''
+
+    def locate(self, data: bytes, values_size: int) -> None:
+        """Find the frame and its values (refusing bytes that end before them) in `data`."""
+        if data[:2] != ENCAPSULATION:
+            raise not_little_endian(data, self.what)
+        known = self._bytes
+        if not known or data[FRAME_ID:FRAME_ID + len(known)] != known:
+            if len(data) < FRAME_ID + 4:
+                raise MalformedMessageError(f'{len(data)} bytes cannot hold a {self.what}')
+            reader = CdrReader(data, FRAME_ID)
+            frame_id = reader.string()
+            self._bytes, self.frame_id = data[FRAME_ID:reader.position], frame_id
+            self.values_at = reader.aligned(8)
+        end = self.values_at + values_size
+        if end > len(data):
+            raise MalformedMessageError(f'message ends at byte {len(data)}, {end} needed')

@@ -5,15 +5,7 @@
 import struct
 from typing import NamedTuple
 
-from wbk_ros.wire.cdr import (
-    CdrReader,
-    ENCAPSULATION,
-    FRAME_ID,
-    MalformedMessageError,
-    not_little_endian,
-    STAMP,
-    STAMP_OFFSET,
-)
+from wbk_ros.wire.cdr import HeaderFrame, STAMP, STAMP_OFFSET
 
 IMU_VALUES = struct.Struct('<4d72x3d72x3d')
 """Orientation, its covariance (skipped), angular velocity, its covariance (skipped), linear
@@ -39,25 +31,12 @@ class ImuReader:
     """Reads Imu bytes; the frame is found again where the last message had it."""
 
     def __init__(self):
-        self._frame_bytes = b''
-        self._frame_id = ''
-        self._values_at = 0
+        self._frame = HeaderFrame('Imu')
 
     def read(self, data: bytes) -> ImuMessage:
         """Return the stamp, frame and measurements of a serialized Imu."""
-        if data[:2] != ENCAPSULATION:
-            raise not_little_endian(data, 'Imu')
-        known = self._frame_bytes
-        if not known or data[FRAME_ID:FRAME_ID + len(known)] != known:
-            if len(data) < FRAME_ID + 4:
-                raise MalformedMessageError(f'{len(data)} bytes cannot hold an Imu')
-            reader = CdrReader(data, FRAME_ID)
-            frame_id = reader.string()
-            self._frame_bytes, self._frame_id = data[FRAME_ID:reader.position], frame_id
-            self._values_at = reader.aligned(8)
-        end = self._values_at + TRAILING_BYTES
-        if end > len(data):
-            raise MalformedMessageError(f'message ends at byte {len(data)}, {end} needed')
-        values = IMU_VALUES.unpack_from(data, self._values_at)
+        frame = self._frame
+        frame.locate(data, TRAILING_BYTES)
+        values = IMU_VALUES.unpack_from(data, frame.values_at)
         sec, nanosec = STAMP.unpack_from(data, STAMP_OFFSET)
-        return ImuMessage(sec, nanosec, self._frame_id, values[:4], values[4:7], values[7:])
+        return ImuMessage(sec, nanosec, frame.frame_id, values[:4], values[4:7], values[7:])

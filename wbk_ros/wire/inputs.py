@@ -23,6 +23,7 @@ from wbk_ros.wire.cdr import (
     doubles_offset,
     ENCAPSULATION,
     FRAME_ID,
+    HeaderFrame,
     MalformedMessageError,
     not_little_endian,
     STAMP,
@@ -333,25 +334,12 @@ class WrenchReader:
     """Reads WrenchStamped bytes: its frame is found again where the last message had it."""
 
     def __init__(self):
-        self._frame_bytes = b''
-        self._frame_id = ''
-        self._values_at = 0
+        self._frame = HeaderFrame('WrenchStamped')
 
     def read(self, data: bytes) -> WrenchMessage:
         """Return the stamp, frame, force and torque of a serialized WrenchStamped."""
-        if data[:2] != ENCAPSULATION:
-            raise not_little_endian(data, 'WrenchStamped')
-        known = self._frame_bytes
-        if not known or data[FRAME_ID:FRAME_ID + len(known)] != known:
-            if len(data) < FRAME_ID + 4:
-                raise MalformedMessageError(f'{len(data)} bytes cannot hold a WrenchStamped')
-            reader = CdrReader(data, FRAME_ID)
-            frame_id = reader.string()
-            self._frame_bytes, self._frame_id = data[FRAME_ID:reader.position], frame_id
-            self._values_at = reader.aligned(8)
-        end = self._values_at + WRENCH.size
-        if end > len(data):
-            raise MalformedMessageError(f'message ends at byte {len(data)}, {end} needed')
-        values = WRENCH.unpack_from(data, self._values_at)
+        frame = self._frame
+        frame.locate(data, WRENCH.size)
+        values = WRENCH.unpack_from(data, frame.values_at)
         sec, nanosec = STAMP.unpack_from(data, STAMP_OFFSET)
-        return WrenchMessage(sec, nanosec, self._frame_id, values[:3], values[3:])
+        return WrenchMessage(sec, nanosec, frame.frame_id, values[:3], values[3:])
