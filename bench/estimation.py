@@ -10,7 +10,8 @@ horizontal position as % of the distance travelled, yaw drift [deg/min], base ve
 [m/s], and the share of updates whose error lies inside the reported 99 % ellipsoid, for
 ~/odometry's velocity and ~/leg_odometry's. Accuracy runs through InputProcessor, the pipeline
 wbk_node and wbk_bag share. Cost: us per propagation and per correction, and wbk_node's CPU at
-1 kHz joint states + 1 kHz IMU against the same node fed odometry instead.
+1 kHz joint states + 1 kHz IMU against the same node fed odometry instead (the lowest of two
+interleaved rounds each, as the end-to-end stage keeps its lowest).
 
     python bench/estimation.py [seconds]
 """
@@ -61,7 +62,8 @@ POSITION_NOISE = 1e-3
 """Encoder noise [rad] on the joint positions."""
 CHI_SQUARE_3_99 = 11.345
 TARGETS = {'drift_percent': 1.0, 'coverage': 0.95, 'cpu_ratio': 1.3}
-CPU_SECONDS, CPU_RATE = 8.0, 1000.0
+CPU_SECONDS, CPU_RATE, CPU_ROUNDS = 8.0, 1000.0, 2
+"""Each node's CPU is the lowest of CPU_ROUNDS interleaved rounds: other load only adds to it."""
 HUMANOID = {'contact_frames': ['l_sole', 'r_sole'], 'contact_detection': 'wrench'}
 QUADRUPED = {'contact_frames': list(FEET), 'contact_detection': 'wrench'}
 
@@ -291,8 +293,10 @@ def estimation_stage(seconds: float = SECONDS) -> dict:
     report['quadruped'] = judged(sink, truth, seconds)
     report['cost'] = step_costs()
     total = CPU_SECONDS + 1.5
-    odometry_cpu = node_cpu(trot_instants(solo12, False, total), imu=False)
-    imu_cpu = node_cpu(trot_instants(solo12, True, total), imu=True)
+    fed = {imu: trot_instants(solo12, imu, total) for imu in (False, True)}
+    rounds = [(imu, node_cpu(fed[imu], imu)) for _ in range(CPU_ROUNDS) for imu in (False, True)]
+    odometry_cpu = min(cpu for imu, cpu in rounds if not imu)
+    imu_cpu = min(cpu for imu, cpu in rounds if imu)
     report['cost'].update({'node_cpu_odometry_percent': 100 * odometry_cpu,
                            'node_cpu_imu_percent': 100 * imu_cpu,
                            'cpu_ratio': imu_cpu / odometry_cpu})
