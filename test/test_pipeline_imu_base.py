@@ -205,3 +205,25 @@ def test_imu_samples_that_run_ahead_of_the_joint_states_give_the_same_estimate()
         for topic, data in (m for instant in chunk for m in instant if m[0] != 'imu'):
             route[topic](data)
     assert batched_sink.payloads('~/odometry') == sink.payloads('~/odometry')
+
+
+def test_contact_frames_changed_under_the_imu_restart_the_filter_on_the_new_ones():
+    p, sink = demo_processor(base_source='imu')
+    motion = walking_motion()
+    feed(p, motion, 0.0, 0.4, RATE)
+    p.reconfigure(config_from_values({**DEMO_PARAMETERS, 'base_source': 'imu',
+                                      'contact_frames': ['l_sole']}), {'contact_frames'})
+    before = len(sink.payloads('~/odometry'))
+    feed(p, motion, 0.4, 0.8, RATE)
+    assert p.health.events['internal_error'] == 0
+    assert p.imu_base.contact_frames == ('l_sole',)
+    assert len(sink.payloads('~/odometry')) - before > 0.9 * 0.4 * RATE
+
+
+def test_odom_timeout_changed_under_the_imu_applies_to_the_filter():
+    p, _ = demo_processor(base_source='imu')
+    feed(p, walking_motion(), 0.0, 0.2, RATE)
+    filter_before = p.imu_base
+    p.reconfigure(config_from_values({**DEMO_PARAMETERS, 'base_source': 'imu',
+                                      'odom_timeout': 0.5}), {'odom_timeout'})
+    assert p.imu_base is filter_before and p.imu_base.timeout_ns == 500_000_000

@@ -98,11 +98,14 @@ class ModelLife:
         if Rebuilds.BASE_FILTER in rebuilds:
             imu_base = self._imu_base(config)
         self.config = config
-        if Rebuilds.BASE_FILTER in rebuilds:
+        if Rebuilds.BASE_FILTER in rebuilds and (imu_base is not None
+                                                 or self.imu_base is not None):
             self.imu_base = imu_base
             self.state.forget_base()
             self.odom_stamp_ns = None
             self.repeats.forget_base()
+        elif self.imu_base is not None:
+            self.imu_base.timeout_ns = int(config.odom_timeout * 1e9)
         if Rebuilds.BASE in rebuilds:
             self.state.rebase(config.base_frame or None)
             self.odom_stamp_ns = None
