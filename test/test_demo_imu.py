@@ -81,8 +81,8 @@ def test_record_without_odometry_writes_the_imu_and_no_odom(tmp_path):
 def test_the_demo_without_odometry_shows_the_estimates_drift():
     demo = str(Path(sys.executable).parent / 'wbk_demo')
     result = subprocess.run([demo, '--with-node', '--no-odom', '--no-joint-velocities',
-                             '--duration', '20'], capture_output=True, text=True, timeout=90,
-                            env=os.environ)
+                             '--rate', '200', '--duration', '14'], capture_output=True,
+                            text=True, timeout=90, env=os.environ)
     assert result.returncode == 0, result.stderr[-2000:]
     lines = [line for line in result.stdout.splitlines() if 'drift' in line]
     assert lines, result.stdout[-500:]
