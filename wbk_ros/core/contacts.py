@@ -166,15 +166,33 @@ def joint_velocity_covariance(stacked: np.ndarray, variance: np.ndarray) -> np.n
         if normal.rcond() > RANK_TOLERANCE:
             pseudo = normal.solve(matrix.T)
             return pseudo.dot(spread).dot(pseudo.T)
+    block = _base_block(matrix)
+    mapping = block.kept.dot(block.pseudo)
+    return mapping.dot(spread).dot(mapping.T)
+
+
+class _BaseBlock(NamedTuple):
+    """The stance rows' base block A as least squares needs it, free directions included."""
+
+    pseudo: np.ndarray
+    """A^+ (6 x rows), the minimum-norm inverse."""
+    rank: int
+    borrow: np.ndarray
+    """N P (6 x 3): how a borrowed angular velocity moves the twist (zero at full rank)."""
+    kept: np.ndarray
+    """M = I - N P S_omega: what of a fitted twist stays once the free directions are borrowed."""
+
+
+def _base_block(matrix: np.ndarray) -> _BaseBlock:
+    """Return A^+, A's rank and the borrowing of its free directions, N being its null space."""
     u, singular, vt = np.linalg.svd(matrix, full_matrices=True)
     rank = int(np.sum(singular > RANK_TOLERANCE * singular[0])) if len(singular) else 0
     pseudo = (vt[:rank].T / singular[:rank]).dot(u[:, :rank].T)
-    if rank < 6:
-        null = vt[rank:].T
-        keep = np.eye(6)
-        keep[:, 3:] -= null.dot(np.linalg.pinv(null[3:]))
-        pseudo = keep.dot(pseudo)
-    return pseudo.dot(spread).dot(pseudo.T)
+    null = vt[rank:].T
+    borrow = null.dot(np.linalg.pinv(null[3:])) if rank < 6 else np.zeros((6, 3))
+    kept = np.eye(6)
+    kept[:, 3:] -= borrow
+    return _BaseBlock(pseudo, rank, borrow, kept)
 
 
 def _fit_borrowing(stacked: np.ndarray, v: np.ndarray, angular: Optional[np.ndarray],
@@ -188,25 +206,19 @@ def _fit_borrowing(stacked: np.ndarray, v: np.ndarray, angular: Optional[np.ndar
     Sigma = M Sigma_p M^T + N P Sigma_omega P^T N^T, M = I - N P S_omega, Sigma_p = s^2 (A^T A)^+.
     """
     matrix, moved = stacked[:, :6], -stacked[:, 6:].dot(v[6:])
-    u, singular, vt = np.linalg.svd(matrix, full_matrices=True)
-    rank = int(np.sum(singular > RANK_TOLERANCE * singular[0])) if len(singular) else 0
-    range_basis, null = vt[:rank].T, vt[rank:].T
-    pseudo = range_basis / singular[:rank]
-    particular = pseudo.dot(u[:, :rank].T.dot(moved))
+    block = _base_block(matrix)
+    particular = block.pseudo.dot(moved)
     residual = matrix.dot(particular) - moved
-    redundancy = len(stacked) - rank
+    redundancy = len(stacked) - block.rank
     variance = (max(residual.dot(residual) / redundancy, VELOCITY_VARIANCE_FLOOR) if redundancy > 0
                 else VELOCITY_VARIANCE_FLOOR)
     omega = np.zeros(3) if angular is None else np.asarray(angular, dtype=float)
     sigma_omega = (UNMEASURED if angular_covariance is None or not np.any(angular_covariance)
                    else np.asarray(angular_covariance, dtype=float))
-    borrow = null.dot(np.linalg.pinv(null[3:]))
-    """N P: how the borrowed angular velocity moves the whole twist (6 x 3)."""
+    borrow, kept = block.borrow, block.kept
     twist[:] = particular + borrow.dot(omega - particular[3:])
-    keep = np.eye(6)
-    keep[:, 3:] -= borrow
-    fitted = variance * pseudo.dot(pseudo.T)
-    covariance[:] = keep.dot(fitted).dot(keep.T) + borrow.dot(sigma_omega).dot(borrow.T)
+    fitted = variance * block.pseudo.dot(block.pseudo.T)
+    covariance[:] = kept.dot(fitted).dot(kept.T) + borrow.dot(sigma_omega).dot(borrow.T)
 
 
 def _fit(stacked: np.ndarray, v: np.ndarray, angular: Optional[np.ndarray], twist: np.ndarray,

@@ -61,8 +61,7 @@ class ModelLife:
         self.imu_base = self._imu_base(self.config)
         if self.imu_base is not None:
             self.state.forget_base()
-        self.velocity_filter = self._velocity_filter(self.config)
-        self.state.velocity_variance[:] = self.config.joint_velocity_noise ** 2
+        self._take_velocity_filter(self._velocity_filter(self.config), self.config)
         self.estimator = previous_estimator
         if not model.mass > 0:
             self.log.warning(f'model "{model.name}" has no mass (no <inertial> in its URDF): '
@@ -111,8 +110,7 @@ class ModelLife:
             self.odom_stamp_ns = None
             self.repeats.forget_base()
         if Rebuilds.OUTPUTS in rebuilds:
-            self.velocity_filter = velocity_filter
-            self.state.velocity_variance[:] = config.joint_velocity_noise ** 2
+            self._take_velocity_filter(velocity_filter, config)
             self._take_outputs(estimator, encoder)
 
     def _imu_base(self, config: Config):
@@ -126,6 +124,11 @@ class ModelLife:
         if config.joint_velocity == 'measured':
             return None
         return JointVelocityFilter(self.model, config.joint_velocity_cutoff)
+
+    def _take_velocity_filter(self, velocity_filter, config: Config) -> None:
+        """Use a joint velocity estimator; measured velocities' variance from the parameters."""
+        self.velocity_filter = velocity_filter
+        self.state.velocity_variance[:] = config.joint_velocity_noise ** 2
 
     def _build_outputs(self) -> None:
         estimator = Estimator(self.model, self.config, self.estimator)
