@@ -38,7 +38,7 @@ setup(
         'console_scripts': [
             'wbk_node = wbk_ros.node.main:main',
             'wbk_demo = wbk_ros.demo.main:main',
-            'wbk_bag = wbk_ros.bag.cli:main',
+            'wbk_bag = wbk_ros.bag.cli:command',
         ],
     },
 )

@@ -4,11 +4,14 @@
 Fleet stage: a batch of 8 Talos bags of 10 s (1 kHz) sequentially, with --jobs 2, with --ray.
 
 Each figure is a whole `wbk_bag` process over the batch (Ray's start-up included); peak memory
-is the largest process of the batch, for bags of 10 s and of 1 s.
+is the largest process of the batch, for bags of 10 s and of 1 s. Short bags, where the batch's
+fixed cost weighs most: four G1 bags of 4 s, --jobs 1 and --jobs 2 interleaved, the median of
+the rounds' ratios (target >= 1.6).
 """
 
 from pathlib import Path
 import shutil
+import statistics
 import sys
 import tempfile
 
@@ -18,6 +21,9 @@ sys.path.insert(0, str(HERE))
 import offline  # noqa: E402, I100 (after the sys.path set-up)
 
 BAGS = 8
+G1 = 'g1_description/urdf/g1_29dof_rev_1_0.urdf'
+G1_CONTACTS = '[left_ankle_roll_link, right_ankle_roll_link]'
+SHORT_BAGS, SHORT_SECONDS, SHORT_ROUNDS = 4, 4.0, 3
 
 
 def fleet(folder: Path, seconds: float) -> Path:
@@ -28,9 +34,36 @@ def fleet(folder: Path, seconds: float) -> Path:
     return folder
 
 
-def batch_command(folder: Path, out: Path, *extra: str) -> list:
+def g1_fleet(folder: Path) -> Path:
+    """Write SHORT_BAGS G1 bags of SHORT_SECONDS at 1 kHz under `folder`, each its own motion."""
+    from support.bag_files import motion, write_bag
+    from support.robots import robot_urdf
+    from wbk_ros.core import RobotModel
+    urdf = robot_urdf(G1)
+    model = RobotModel.from_file(urdf)
+    for i in range(SHORT_BAGS):
+        write_bag(folder / f'g1_{i}', motion(model, int(SHORT_SECONDS * 1000), seed=i), 'mcap',
+                  urdf=urdf.read_text())
+    return folder
+
+
+def batch_command(folder: Path, out: Path, *extra: str,
+                  contacts: str = offline.CONTACTS) -> list:
     return [str(Path(sys.executable).parent / 'wbk_bag'), str(folder), '-o', str(out), '-p',
-            f'contact_frames:={offline.CONTACTS}', '--quiet', '--overwrite', *extra]
+            f'contact_frames:={contacts}', '--quiet', '--overwrite', *extra]
+
+
+def short_bags(work: Path) -> dict:
+    """Time the G1 batch with one job and with two, SHORT_ROUNDS times interleaved."""
+    folder, out = g1_fleet(work / 'g1'), work / 'g1_out'
+    rounds = [[offline.timed_any(batch_command(folder, out, '--jobs', str(jobs),
+                                               contacts=G1_CONTACTS)) for jobs in (1, 2)]
+              for _ in range(SHORT_ROUNDS)]
+    ratios = [one / two for one, two in rounds]
+    return {'bags': SHORT_BAGS, 'bag_seconds': SHORT_SECONDS,
+            'jobs_1_s': statistics.median(one for one, _ in rounds),
+            'jobs_2_s': statistics.median(two for _, two in rounds),
+            'speedup_jobs_2': statistics.median(ratios), 'speedups': ratios}
 
 
 def run(seconds: float = 10.0) -> dict:
@@ -48,7 +81,8 @@ def run(seconds: float = 10.0) -> dict:
         return {'bags': BAGS, 'bag_seconds': seconds, **{f'{k}_s': v for k, v in times.items()},
                 'speedup_jobs_2': times['sequential'] / times['jobs 2'],
                 'ray_over_jobs_2': times['ray local'] / times['jobs 2'],
-                'peak_worker_mb': peak, 'peak_worker_tenth_mb': peak_short}
+                'peak_worker_mb': peak, 'peak_worker_tenth_mb': peak_short,
+                'short': short_bags(work)}
     finally:
         shutil.rmtree(work, ignore_errors=True)
 
@@ -60,6 +94,11 @@ def print_result(result: dict) -> None:
           f's ({result["ray_over_jobs_2"]:.2f}x --jobs 2, start-up included)')
     print(f'  peak RSS of the largest process {result["peak_worker_mb"]:.0f} MB, '
           f'{result["peak_worker_tenth_mb"]:.0f} MB for bags a tenth as long')
+    short = result['short']
+    print(f'  short bags, {short["bags"]} G1 bags of {short["bag_seconds"]:g} s: --jobs 1 '
+          f'{short["jobs_1_s"]:.2f} s, --jobs 2 {short["jobs_2_s"]:.2f} s, '
+          f'{short["speedup_jobs_2"]:.2f}x faster (median of '
+          f'{", ".join(f"{r:.2f}" for r in short["speedups"])}; target >= 1.6)')
 
 
 def main() -> int:

@@ -14,7 +14,7 @@ import pytest
 from support.bag_files import motion, write_bag
 from support.robots import robot_urdf, TALOS
 from test_bag import run
-from wbk_ros.bag.batch import tasks as batch
+from wbk_ros.bag.batch import bags as batch
 from wbk_ros.core import RobotModel
 
 CONTACTS = 'contact_frames:=[left_sole_link, right_sole_link]'

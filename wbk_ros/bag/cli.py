@@ -11,6 +11,7 @@ batch: each bag's outputs under OUTDIR/<bag name>/, a fleet summary, the worst e
 """
 
 import argparse
+import gc
 import logging
 import os
 from pathlib import Path
@@ -18,12 +19,10 @@ import sys
 from typing import Optional
 
 from wbk_ros.bag.batch import runner as batch
-from wbk_ros.bag.batch.tasks import IN_BAG_FOLDER, is_batch
-from wbk_ros.bag.run.driver import EXIT_REFUSED, run_one
+from wbk_ros.bag.batch.bags import IN_BAG_FOLDER, is_batch
+from wbk_ros.bag.run.exits import EXIT_INTERRUPTED, EXIT_REFUSED
 from wbk_ros.bag.run.settings import RunSettings
 from wbk_ros.pipeline.ingest.interrupts import interrupted, note_interrupts
-
-EXIT_INTERRUPTED = 130
 
 
 class _Parser(argparse.ArgumentParser):
@@ -129,6 +128,19 @@ def main(args: Optional[list] = None) -> int:
         logger.removeHandler(handler)
 
 
+def command() -> int:
+    """
+    Run main() as the `wbk_bag` command, for a process that ends with it.
+
+    What is alive is frozen at the start and at the end: the collector does not scan the loaded
+    libraries during the run, nor sweep them at exit (a fifth of a second with matplotlib).
+    """
+    gc.freeze()
+    code = main()
+    gc.freeze()
+    return code
+
+
 def _interrupted() -> int:
     print('wbk_bag: interrupted; outputs not finished were not written', file=sys.stderr)
     return EXIT_INTERRUPTED
@@ -144,6 +156,7 @@ def _run(options: RunSettings) -> int:
         if getattr(options, name) == IN_BAG_FOLDER:
             print(f'wbk_bag: --{name} needs a FILE for one bag', file=sys.stderr)
             return EXIT_REFUSED
+    from wbk_ros.bag.run.driver import run_one  # not at start: a batch forks before it loads
     code, line, _ = run_one(options)
     if line:
         print(f'wbk_bag: {line}', file=sys.stderr)
@@ -151,4 +164,4 @@ def _run(options: RunSettings) -> int:
 
 
 if __name__ == '__main__':
-    sys.exit(main())
+    sys.exit(command())

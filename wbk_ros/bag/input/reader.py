@@ -22,9 +22,9 @@ from mcap.stream_reader import breakup_chunk, StreamReader
 from rosbags.rosbag2.metadata import parse_qos
 from wbk_ros.bag.input.messages import (
     BagDamage, BagError, BagMessage, raise_missing, RecordedTopic)
+from wbk_ros.bag.input.metadata import bag_information, MetadataError
 from wbk_ros.bag.input.order import in_log_order
 from wbk_ros.bag.input.sqlite_bag import SqliteBag
-import yaml
 
 
 def open_bag(path: Path) -> 'McapBag | SqliteBag':
@@ -256,13 +256,12 @@ def _mcap_reason(error: Exception) -> str:
 def recorded_topics(path: Path) -> dict:
     """Return {topic: RecordedTopic} of metadata.yaml's topics ({} where there is none)."""
     try:
-        information = yaml.safe_load((path / 'metadata.yaml').read_text())[
-            'rosbag2_bagfile_information']
+        information = bag_information(path)
         return {entry['topic_metadata']['name']: RecordedTopic(
             tuple(parse_qos(entry['topic_metadata'].get('offered_qos_profiles') or [])),
             entry['topic_metadata'].get('type_description_hash') or '')
             for entry in information.get('topics_with_message_count') or []}
-    except (OSError, yaml.YAMLError, KeyError, TypeError, ValueError, AttributeError):
+    except (OSError, MetadataError, KeyError, TypeError, ValueError, AttributeError):
         return {}
 
 
@@ -272,11 +271,11 @@ def listed_files(path: Path) -> list:
     if not metadata.is_file():
         return []
     try:
-        information = yaml.safe_load(metadata.read_text())['rosbag2_bagfile_information']
+        information = bag_information(path)
         listed = []
         for entry in information.get('files') or []:
             start = int(entry['starting_time']['nanoseconds_since_epoch'])
             listed.append((entry['path'], start, start + int(entry['duration']['nanoseconds'])))
         return listed or [(name, None, None) for name in information['relative_file_paths']]
-    except (yaml.YAMLError, KeyError, TypeError, ValueError, OSError):
+    except (MetadataError, KeyError, TypeError, ValueError, OSError):
         return []

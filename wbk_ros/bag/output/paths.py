@@ -15,7 +15,7 @@ import shutil
 import tempfile
 from typing import Optional
 
-import yaml
+from wbk_ros.bag.input.metadata import bag_information, MetadataError
 
 OUTPUT_MARK = 'wbk_bag'
 """The custom_data key of a bag wbk_bag wrote; its value names the tool."""
@@ -131,10 +131,9 @@ def replaceable(path: Path) -> bool:
 def written_by_wbk_bag(path: Path) -> bool:
     """Tell whether the rosbag2 folder `path` carries wbk_bag's mark in its metadata.yaml."""
     try:
-        information = yaml.safe_load((path / 'metadata.yaml').read_text())[
-            'rosbag2_bagfile_information']
+        information = bag_information(path)
         return (information.get('custom_data') or {}).get(OUTPUT_MARK) == OUTPUT_MARK_VALUE
-    except (OSError, yaml.YAMLError, KeyError, TypeError, AttributeError):
+    except (OSError, MetadataError, KeyError, TypeError, AttributeError):
         return False
 
 

@@ -18,6 +18,10 @@ from wbk_ros.bag.report.plotting import pyplot
 
 PANEL_INCHES = (10.0, 3.0)
 DPI = 100
+NAME_ROTATION, NAME_FONT = 30.0, 'small'
+"""The bag names under the lower panel: turned [deg], and their font size."""
+MARGIN_INCHES = {'left': 0.9, 'right': 0.2, 'top': 0.4, 'names': 0.2}
+"""Room for the y labels, beside the plot, for the title, and under the names (tick marks)."""
 
 
 def summary_row(name: str, source: str, code: int, line: str, run, seconds: float) -> dict:
@@ -113,11 +117,17 @@ def _number(value: Optional[float]) -> str:
 
 def write_png(rows: list, path: Path) -> None:
     """Plot slip events per bag and contact, and each bag's worst stance slip."""
+    figure = summary_figure(rows)
+    figure.savefig(path, dpi=DPI)
+    pyplot().close(figure)
+
+
+def summary_figure(rows: list):
+    """Return the fleet summary's figure: slip events per contact above, worst slip below."""
     from matplotlib.ticker import MaxNLocator
-    plt = pyplot()
     _, frames = columns(rows)
     names = [row['bag'] for row in rows]
-    figure, (events, worst) = plt.subplots(
+    figure, (events, worst) = pyplot().subplots(
         2, 1, figsize=(PANEL_INCHES[0], 2 * PANEL_INCHES[1]), sharex=True)
     width = 0.8 / max(len(frames), 1)
     for k, frame in enumerate(frames):
@@ -137,9 +147,43 @@ def write_png(rows: list, path: Path) -> None:
             worst.annotate(f'exit {row["exit"]}', (i, 0), ha='center', va='bottom',
                            fontsize='small')
     worst.set_ylabel('worst stance slip [m/s]')
-    worst.set_xticks(range(len(rows)), names, rotation=30, ha='right', fontsize='small')
-    events.set_title(f'{len(rows)} bags: slip events per contact, and the worst slip of each '
-                     '(red: damaged or refused)')
-    figure.tight_layout()
-    figure.savefig(path, dpi=DPI)
-    plt.close(figure)
+    worst.set_xticks(range(len(rows)), names, rotation=NAME_ROTATION, ha='right',
+                     fontsize=NAME_FONT)
+    figure.suptitle(f'{len(rows)} bags: slip events per contact, and the worst slip of each '
+                    '(red: damaged or refused)')
+    _leave_room(figure, names)
+    return figure
+
+
+def _leave_room(figure, names: list) -> None:
+    """
+    Set the margins: fixed ones for the title and the y labels, the turned names' below and left.
+
+    The names are measured alone: a tight layout would lay out every text of the figure once
+    more before it is drawn (a third of the plot's time). Each name hangs left of its bar, by
+    its width turned, and down, by its width and height turned.
+    """
+    from matplotlib.font_manager import FontProperties
+    renderer = figure.canvas.get_renderer()
+    font = FontProperties(size=NAME_FONT)
+    turn = math.radians(NAME_ROTATION)
+    hangs = []
+    for name in names:
+        w, h, _ = renderer.get_text_width_height_descent(name, font, ismath=False)
+        hangs.append((w * math.cos(turn) + h * math.sin(turn), w * math.sin(turn)
+                      + h * math.cos(turn)))
+    inches_w, inches_h = figure.get_size_inches()
+    right = MARGIN_INCHES['right'] * renderer.dpi
+    left = MARGIN_INCHES['left'] * renderer.dpi
+    for _ in range(2):
+        spacing = (inches_w * renderer.dpi - left - right) / max(len(names), 1)
+        left = max([MARGIN_INCHES['left'] * renderer.dpi] + [
+            hang - (i + 0.5) * spacing + MARGIN_INCHES['names'] * renderer.dpi
+            for i, (hang, _) in enumerate(hangs)])
+    below = max((down for _, down in hangs), default=0.0)
+    figure.axes[-1].set_xlim(-0.5, len(names) - 0.5)
+    figure.subplots_adjust(left=left / renderer.dpi / inches_w,
+                           right=1 - MARGIN_INCHES['right'] / inches_w,
+                           top=1 - MARGIN_INCHES['top'] / inches_h,
+                           bottom=(below / renderer.dpi + MARGIN_INCHES['names']) / inches_h,
+                           hspace=0.08)

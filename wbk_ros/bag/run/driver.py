@@ -21,6 +21,7 @@ from wbk_ros.bag.output.tf import LATCHED, TF_TYPE, TransformWriter
 from wbk_ros.bag.output.writers import bag_writer
 from wbk_ros.bag.report import run_report as report
 from wbk_ros.bag.run.events import RunEvents
+from wbk_ros.bag.run.exits import EXIT_DAMAGED, EXIT_REFUSED
 from wbk_ros.bag.run.plan import (
     all_wrenches_recorded, config_of, imu_base_by_itself, input_topics, INPUT_TYPES,
     parameter_values, Refused, start_model, wrench_fallback, wrench_topics)
@@ -42,8 +43,6 @@ DIAGNOSTICS_PERIOD_NS = 1_000_000_000
 """The node's diagnostics period, in log time."""
 TF_TOPICS = frozenset(('/tf', '/tf_static'))
 """The transform topics --tf writes: an input's own are not copied beside them."""
-EXIT_REFUSED, EXIT_DAMAGED = 1, 2
-"""Exit codes: refused before processing; the bag is damaged (output valid up to there)."""
 
 
 class BagRun:
