@@ -6,14 +6,16 @@ Fleet stage: a batch of 8 Talos bags of 10 s (1 kHz) sequentially, with --jobs 2
 Each figure is a whole `wbk_bag` process over the batch (Ray's start-up included); peak memory
 is the largest process of the batch, for bags of 10 s and of 1 s. Short bags, where the batch's
 fixed cost weighs most: four G1 bags of 4 s, --jobs 1 and --jobs 2 interleaved, the median of
-the rounds' ratios (target >= 1.6).
+the rounds' ratios (target >= 1.6), beside what two CPU-bound processes at once gain.
 """
 
 from pathlib import Path
 import shutil
 import statistics
+import subprocess
 import sys
 import tempfile
+import time
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
@@ -23,7 +25,7 @@ import offline  # noqa: E402, I100 (after the sys.path set-up)
 BAGS = 8
 G1 = 'g1_description/urdf/g1_29dof_rev_1_0.urdf'
 G1_CONTACTS = '[left_ankle_roll_link, right_ankle_roll_link]'
-SHORT_BAGS, SHORT_SECONDS, SHORT_ROUNDS = 4, 4.0, 3
+SHORT_BAGS, SHORT_SECONDS, SHORT_ROUNDS = 4, 4.0, 5
 
 
 def fleet(folder: Path, seconds: float) -> Path:
@@ -53,17 +55,31 @@ def batch_command(folder: Path, out: Path, *extra: str,
             f'contact_frames:={contacts}', '--quiet', '--overwrite', *extra]
 
 
+SPIN = [sys.executable, '-c', 'sum(range(20_000_000))']
+"""A CPU-bound process of about a second: the machine's own gain from a second core."""
+
+
+def two_at_once() -> float:
+    """Return how much faster two SPIN processes run at once than one after the other."""
+    one_by_one = offline.timed(SPIN) + offline.timed(SPIN)
+    started = time.perf_counter()
+    for process in [subprocess.Popen(SPIN) for _ in range(2)]:
+        process.wait()
+    return one_by_one / (time.perf_counter() - started)
+
+
 def short_bags(work: Path) -> dict:
-    """Time the G1 batch with one job and with two, SHORT_ROUNDS times interleaved."""
+    """Time the G1 batch with one job and with two, and the machine's floor, interleaved."""
     folder, out = g1_fleet(work / 'g1'), work / 'g1_out'
     rounds = [[offline.timed_any(batch_command(folder, out, '--jobs', str(jobs),
                                                contacts=G1_CONTACTS)) for jobs in (1, 2)]
-              for _ in range(SHORT_ROUNDS)]
-    ratios = [one / two for one, two in rounds]
+              + [two_at_once()] for _ in range(SHORT_ROUNDS)]
+    ratios = [one / two for one, two, _ in rounds]
     return {'bags': SHORT_BAGS, 'bag_seconds': SHORT_SECONDS,
-            'jobs_1_s': statistics.median(one for one, _ in rounds),
-            'jobs_2_s': statistics.median(two for _, two in rounds),
-            'speedup_jobs_2': statistics.median(ratios), 'speedups': ratios}
+            'jobs_1_s': statistics.median(one for one, _, _ in rounds),
+            'jobs_2_s': statistics.median(two for _, two, _ in rounds),
+            'speedup_jobs_2': statistics.median(ratios), 'speedups': ratios,
+            'machine_two_at_once': statistics.median(floor for _, _, floor in rounds)}
 
 
 def run(seconds: float = 10.0) -> dict:
@@ -98,7 +114,8 @@ def print_result(result: dict) -> None:
     print(f'  short bags, {short["bags"]} G1 bags of {short["bag_seconds"]:g} s: --jobs 1 '
           f'{short["jobs_1_s"]:.2f} s, --jobs 2 {short["jobs_2_s"]:.2f} s, '
           f'{short["speedup_jobs_2"]:.2f}x faster (median of '
-          f'{", ".join(f"{r:.2f}" for r in short["speedups"])}; target >= 1.6)')
+          f'{", ".join(f"{r:.2f}" for r in short["speedups"])}; target >= 1.6); two CPU-bound '
+          f'processes at once {short["machine_two_at_once"]:.2f}x faster than one by one')
 
 
 def main() -> int:

@@ -2,6 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """A batch's fixed cost: the command starts light, the summary is drawn aside, long bags first."""
 
+import multiprocessing
 import subprocess
 import sys
 
@@ -56,9 +57,13 @@ def test_a_summary_that_cannot_be_written_raises_as_it_would_here(tmp_path):
 
 
 def test_a_stopped_summary_process_is_gone():
+    """A refused or interrupted batch stops its summary process: nothing is left running."""
+    before = set(multiprocessing.active_children())
     aside = SummaryProcess()
+    started = set(multiprocessing.active_children()) - before
+    assert len(started) == 1
     aside.stop()
-    assert not aside._process.is_alive()
+    assert not any(process.is_alive() for process in started)
 
 
 @pytest.mark.parametrize('names, worst', [
