@@ -7,6 +7,7 @@ import pytest
 from support.kinematics_reference import random_state
 from wbk_ros.core import contacts, WholeBodyKinematics
 from wbk_ros.core.contacts import (
+    add_joint_velocity_covariance,
     default_thresholds,
     forces_from_efforts,
     leg_odometry,
@@ -79,6 +80,33 @@ def test_the_fit_is_the_least_squares_of_the_stance_rows(talos, without_helper):
     assert np.allclose(leg.covariance, variance * inverse, rtol=1e-9)
 
 
+@pytest.mark.parametrize('rows', [3, 6])
+def test_the_joint_noise_is_the_fits_own_map_of_each_joint_velocity(talos, rows, monkeypatch):
+    """Against finite differences of the fit: each joint velocity's column of the twist's map."""
+    stacked, _, v = talos_stack(talos, rows, seed=5)
+    variance = np.random.default_rng(3).uniform(1e-4, 1e-2, talos.nv - 6)
+    angular = np.array([0.1, -0.2, 0.3])
+    step, columns = 1e-3, []
+    for c in range(6, talos.nv):
+        moved = v.copy()
+        moved[c] += step
+        columns.append((leg_odometry(stacked, rows, moved, angular).twist
+                        - leg_odometry(stacked, rows, v, angular).twist) / step)
+    mapping = np.array(columns).T
+    expected = (mapping * variance).dot(mapping.T)
+
+    def added():
+        covariance = np.eye(6)
+        add_joint_velocity_covariance(stacked, variance, covariance)
+        return covariance - np.eye(6)
+
+    helper, eigen = solved_both_ways(monkeypatch, added)
+    scale = np.abs(expected).max()
+    assert scale > 0
+    assert np.allclose(helper, expected, rtol=1e-6, atol=1e-9 * scale)
+    assert np.allclose(eigen, expected, rtol=1e-6, atol=1e-9 * scale)
+
+
 def test_the_helper_refuses_wrong_shapes_and_non_float_arrays():
     helper = contacts._stance
     with pytest.raises(ValueError):
@@ -88,6 +116,11 @@ def test_the_helper_refuses_wrong_shapes_and_non_float_arrays():
                           np.zeros(6), np.zeros(36))
     assert helper.base_twist(np.zeros((6, 10)), np.zeros(10), None, 1e-6, 1e6, np.zeros(6),
                              np.zeros(36)) is False
+    with pytest.raises(ValueError):
+        helper.joint_noise(np.zeros((5, 10)), np.zeros(4), np.zeros(36))
+    untouched = np.zeros(36)
+    assert helper.joint_noise(np.zeros((6, 10)), np.ones(4), untouched) is False
+    assert not untouched.any()
 
 
 @pytest.mark.parametrize('rows', [3, 6])

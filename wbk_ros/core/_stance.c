@@ -3,8 +3,8 @@
  * SPDX-License-Identifier: Apache-2.0
  *
  * The per-update numerics of stance contacts, each in one call: which contacts move faster than
- * the slip threshold, contact forces from joint efforts, and the base twist that brings the
- * stance contacts to rest (leg odometry).
+ * the slip threshold, contact forces from joint efforts, the base twist that brings the stance
+ * contacts to rest (leg odometry), and what the joint velocities' noise adds to its covariance.
  *
  * The two least squares are normal equations of a few unknowns (6 to 48) solved by Cholesky.
  * From Python each is a dozen numpy and Eigen calls of a few microseconds apiece, more than the
@@ -20,6 +20,7 @@
 #include "_cholesky.h"
 
 #define MAX_UNKNOWNS 64
+#define MAX_JOINTS 512
 #define BASE 6
 
 /* Write (L L^T)^-1 into inverse (n x n, row-major). */
@@ -178,6 +179,56 @@ static int solve_base(const Py_buffer *stacked, const Py_buffer *velocity,
     return 0;
 }
 
+/* covariance += W diag(variance) W^T, W = (A^T A)^-1 A^T B with A = stacked[:, :6] and
+ * B = stacked[:, 6:]: the fitted twist is -W v_j, so the joint velocities' noise adds this.
+ * Return 0, or -1 where A^T A is singular (the same test as solve_base). */
+static int add_joint_noise(const Py_buffer *stacked, const Py_buffer *variance,
+                           double *covariance)
+{
+    const Py_ssize_t joints = doubles(variance), nv = joints + BASE, m = doubles(stacked) / nv;
+    const double *s = stacked->buf, *sigma = variance->buf;
+    double normal[36], column[6], w[6 * MAX_JOINTS];
+
+    for (int i = 0; i < 6; ++i) {
+        for (int j = 0; j <= i; ++j) {
+            double dot = 0.0;
+            for (Py_ssize_t r = 0; r < m; ++r) {
+                dot += s[r * nv + i] * s[r * nv + j];
+            }
+            normal[i * 6 + j] = normal[j * 6 + i] = dot;
+        }
+    }
+    if (cholesky(6, normal) < 0) {
+        return -1;
+    }
+    for (Py_ssize_t c = 0; c < joints; ++c) {
+        for (int i = 0; i < 6; ++i) {
+            double dot = 0.0;
+            for (Py_ssize_t r = 0; r < m; ++r) {
+                dot += s[r * nv + i] * s[r * nv + BASE + c];
+            }
+            column[i] = dot;
+        }
+        cholesky_solve(6, normal, column);
+        for (int i = 0; i < 6; ++i) {
+            w[i * joints + c] = column[i];
+        }
+    }
+    for (int i = 0; i < 6; ++i) {
+        for (int j = 0; j <= i; ++j) {
+            double sum = 0.0;
+            for (Py_ssize_t c = 0; c < joints; ++c) {
+                sum += w[i * joints + c] * sigma[c] * w[j * joints + c];
+            }
+            covariance[i * 6 + j] += sum;
+            if (j != i) {
+                covariance[j * 6 + i] += sum;
+            }
+        }
+    }
+    return 0;
+}
+
 static PyObject *forces(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
 {
     Py_buffer stacked, effects, efforts, out, normal;
@@ -284,6 +335,45 @@ release_stacked:
     return PyBool_FromLong(status == 0);
 }
 
+static PyObject *joint_noise(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    Py_buffer stacked, variance, covariance;
+    int status = -2;
+
+    (void)module;
+    if (nargs != 3) {
+        PyErr_SetString(PyExc_TypeError,
+                        "joint_noise(stacked, variance, covariance) takes 3 arguments");
+        return NULL;
+    }
+    if (get_buffer(args[0], &stacked, 0, "stacked") < 0) {
+        return NULL;
+    }
+    if (get_buffer(args[1], &variance, 0, "variance") < 0) {
+        goto release_stacked;
+    }
+    if (get_buffer(args[2], &covariance, 1, "covariance") < 0) {
+        goto release_variance;
+    }
+    if (doubles(&variance) > MAX_JOINTS || doubles(&covariance) != 36
+            || doubles(&stacked) % (doubles(&variance) + BASE) != 0
+            || doubles(&stacked) / (doubles(&variance) + BASE) < BASE) {
+        PyErr_SetString(PyExc_ValueError, "joint_noise: stacked m x (6 + n) (m >= 6), variance n "
+                                          "(n <= 512), covariance 36 float64s");
+    } else {
+        status = add_joint_noise(&stacked, &variance, covariance.buf);
+    }
+    PyBuffer_Release(&covariance);
+release_variance:
+    PyBuffer_Release(&variance);
+release_stacked:
+    PyBuffer_Release(&stacked);
+    if (PyErr_Occurred()) {
+        return NULL;
+    }
+    return PyBool_FromLong(status == 0);
+}
+
 /* contacts_above_speed(residual, rows, threshold_squared) -> int: bit i set where contact i's rows of
  * the stacked residual have a squared norm above the threshold. */
 static PyObject *contacts_above_speed(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
@@ -342,6 +432,10 @@ static PyMethodDef methods[] = {
      "angular velocity is given); twist gets x, covariance (6 x 6) s^2 (A^T A)^-1 with s^2 the\n"
      "residual variance per row (at least floor), unmeasured on a given angular velocity's\n"
      "diagonal. False where A^T A is singular."},
+    {"joint_noise", (PyCFunction)(void (*)(void))joint_noise, METH_FASTCALL,
+     "joint_noise(stacked, variance, covariance) -> bool: add W diag(variance) W^T to the 6 x 6\n"
+     "covariance, W = (A^T A)^-1 A^T B, A = stacked[:, :6], B = stacked[:, 6:]; False (nothing\n"
+     "added) where A^T A is singular."},
     {NULL, NULL, 0, NULL},
 };
 

@@ -148,27 +148,33 @@ def leg_odometry(stacked: np.ndarray, rows: int, v: np.ndarray,
     return LegOdometry(twist, covariance, False)
 
 
-def joint_velocity_covariance(stacked: np.ndarray, variance: np.ndarray) -> np.ndarray:
+def add_joint_velocity_covariance(stacked: np.ndarray, variance: np.ndarray,
+                                  covariance: np.ndarray) -> None:
     """
-    Return the 6 x 6 covariance the joint velocities' noise gives leg odometry's twist.
+    Add to `covariance` (6 x 6) what the joint velocities' noise gives leg odometry's twist.
 
     The twist is linear in the joint velocities, `x = M v_j`: `M = -A^+ B` (A the stance rows'
     base columns, B their joint columns), its free directions (rotations about one or two
     point contacts) replaced by the borrowed angular velocity, which the joints do not move:
     `M = (I - N P S_omega) (-A^+ B)`. `variance` holds each joint's, in v[6:]'s order. Where
-    the rows fix the whole twist (the usual stance) A^+ is `(A^T A)^-1 A^T`, a 6 x 6 solve.
+    the rows fix the whole twist (the usual stance) A^+ is `(A^T A)^-1 A^T`, a 6 x 6 solve: one
+    compiled call where the helper is built.
     """
+    full = len(stacked) >= 6
+    if full and _stance is not None and _stance.joint_noise(stacked, variance, covariance):
+        return
     matrix, joints = stacked[:, :6], stacked[:, 6:]
     spread = (joints * variance).dot(joints.T)
     """B Sigma B^T: the noise of the stance rows' joint part."""
-    if len(stacked) >= 6:
+    if full:
         normal = eigenpy.LLT(matrix.T.dot(matrix))
         if normal.rcond() > RANK_TOLERANCE:
             pseudo = normal.solve(matrix.T)
-            return pseudo.dot(spread).dot(pseudo.T)
+            covariance += pseudo.dot(spread).dot(pseudo.T)
+            return
     block = _base_block(matrix)
     mapping = block.kept.dot(block.pseudo)
-    return mapping.dot(spread).dot(mapping.T)
+    covariance += mapping.dot(spread).dot(mapping.T)
 
 
 class _BaseBlock(NamedTuple):

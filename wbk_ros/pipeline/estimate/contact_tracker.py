@@ -13,9 +13,9 @@ import numpy as np
 
 from wbk_ros.core import Kinematics, RobotModel, RobotState
 from wbk_ros.core.contacts import (
+    add_joint_velocity_covariance,
     contacts_above_speed,
     IN_CONTACT,
-    joint_velocity_covariance,
     leg_odometry,
     LegOdometry,
 )
@@ -71,7 +71,7 @@ class ContactTracker:
                 covariance = state.twist_covariance[3:, 3:]
         out = self._leg
         leg = leg_odometry(stacked, self.rows, state.v, angular, out, covariance)
-        out.covariance[:] += joint_velocity_covariance(stacked, state.velocity_variance[6:])
+        add_joint_velocity_covariance(stacked, state.velocity_variance[6:], out.covariance)
         to_base = state.base_from_root
         if to_base is not None:
             out.twist[:] = to_base.dot(leg.twist)
