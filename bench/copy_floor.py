@@ -13,7 +13,7 @@ import sys
 
 from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 from wbk_ros.bag.input.reader import open_bag
-from wbk_ros.bag.output.sink import TYPESTORE
+from wbk_ros.bag.output.definitions import typestore
 
 INPUTS = ('/joint_states', '/odom', '/robot_description')
 
@@ -39,7 +39,7 @@ def main() -> int:
     plugin = StoragePlugin.MCAP
     with Writer(output, version=Writer.VERSION_LATEST, storage_plugin=plugin) as bag_out:
         def connect(topic, kind):
-            return bag_out.add_connection(topic, kind, typestore=TYPESTORE)
+            return bag_out.add_connection(topic, kind, typestore=typestore())
         copies = {}
         outputs = [(connect(topic, kind), bytearray(size)) for topic, kind, size in each]
         for topic, kind, size in once:

@@ -34,6 +34,12 @@ def pytest_configure(config):
                                        '-m "not slow" for the fast set)')
 
 
+@pytest.fixture(scope='session', autouse=True)
+def own_cache(tmp_path_factory):
+    """Keep wbk_bag's message definitions in this run's own cache, not the user's."""
+    os.environ['XDG_CACHE_HOME'] = str(tmp_path_factory.mktemp('cache'))
+
+
 @pytest.fixture(scope='session')
 def talos():
     from wbk_ros.core import RobotModel

@@ -6,7 +6,7 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from support.bag_files import motion, read_bag
 from support.robots import robot_urdf, TALOS
 from test_bag import run
-from wbk_ros.bag.output.sink import TYPESTORE
+from wbk_ros.bag.output.definitions import typestore
 from wbk_ros.core import RobotModel
 import yaml
 
@@ -28,7 +28,7 @@ def split_bag(path, storage: str, files: int = 3, per_file: int = 60):
     for n in range(files):
         part = path.parent / f'part_{n}'
         with Writer(part, version=Writer.VERSION_LATEST, storage_plugin=plugin) as writer:
-            connections = {topic: writer.add_connection(topic, kind, typestore=TYPESTORE)
+            connections = {topic: writer.add_connection(topic, kind, typestore=typestore())
                            for topic, kind in TYPES.items()}
             for log_ns, topic, data in messages[n * len(messages) // files:
                                                 (n + 1) * len(messages) // files]:

@@ -13,7 +13,7 @@ from support.bag_files import read_bag
 from support.harness import Harness
 from support.robots import DEMO_URDF
 from wbk_ros.bag.cli import main as wbk_bag
-from wbk_ros.bag.output.sink import TYPESTORE
+from wbk_ros.bag.output.definitions import typestore
 from wbk_ros.demo.motion import MotionOptions
 from wbk_ros.demo.record import record
 
@@ -59,7 +59,7 @@ def test_tf_carries_the_estimated_base(processed):
     by_stamp = {(m.header.stamp.sec, m.header.stamp.nanosec): m for m in estimates}
     checked = 0
     for _, data in topics['/tf']:
-        for transform in TYPESTORE.deserialize_cdr(data, 'tf2_msgs/msg/TFMessage').transforms:
+        for transform in typestore().deserialize_cdr(data, 'tf2_msgs/msg/TFMessage').transforms:
             if transform.child_frame_id != 'base_link':
                 continue
             stamp = (transform.header.stamp.sec, transform.header.stamp.nanosec)

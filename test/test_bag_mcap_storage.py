@@ -12,8 +12,8 @@ from rosbags.rosbag2 import (
 )
 from support.mcap_files import CHUNK, records
 from wbk_ros.bag.output import mcap_storage
+from wbk_ros.bag.output.definitions import typestore
 from wbk_ros.bag.output.mcap_storage import BagWriter, rosbags_version, TESTED_ROSBAGS
-from wbk_ros.bag.output.sink import TYPESTORE
 
 
 def write(kind: type, path, messages: list, compressed: bool) -> dict:
@@ -26,7 +26,7 @@ def write(kind: type, path, messages: list, compressed: bool) -> dict:
         for topic, log_ns, data in messages:
             if topic not in connections:
                 connections[topic] = writer.add_connection(topic, 'std_msgs/msg/String',
-                                                           typestore=TYPESTORE)
+                                                           typestore=typestore())
             writer.write(connections[topic], log_ns, data)
     return {file.name: file.read_bytes() for file in sorted(path.iterdir())}
 
@@ -60,8 +60,8 @@ def test_a_connection_of_another_bag_is_refused(tmp_path):
                    storage_plugin=StoragePlugin.MCAP) as one, \
             BagWriter(tmp_path / 'b' / 'bag', version=BagWriter.VERSION_LATEST,
                       storage_plugin=StoragePlugin.MCAP) as other:
-        mine = one.add_connection('/a', 'std_msgs/msg/String', typestore=TYPESTORE)
-        theirs = other.add_connection('/b', 'std_msgs/msg/String', typestore=TYPESTORE)
+        mine = one.add_connection('/a', 'std_msgs/msg/String', typestore=typestore())
+        theirs = other.add_connection('/b', 'std_msgs/msg/String', typestore=typestore())
         one.write(mine, 1, b'\x00\x01\x00\x00\x01\x00\x00\x00\x00')
         with pytest.raises(WriterError, match='unknown connection'):
             one.write(theirs, 2, b'')

@@ -140,11 +140,11 @@ def with_extra_topic(bag: Path, messages: list, topic: str, kind: str, data: byt
                      every: int) -> Path:
     """Write the motion's messages, and `data` on `topic` beside every `every`-th of them."""
     from rosbags.rosbag2 import StoragePlugin, Writer
-    from wbk_ros.bag.output.sink import TYPESTORE
+    from wbk_ros.bag.output.definitions import typestore
     kinds = {'/odom': 'nav_msgs/msg/Odometry', '/joint_states': 'sensor_msgs/msg/JointState',
              topic: kind}
     with Writer(bag, version=Writer.VERSION_LATEST, storage_plugin=StoragePlugin.MCAP) as writer:
-        connections = {name: writer.add_connection(name, msgtype, typestore=TYPESTORE)
+        connections = {name: writer.add_connection(name, msgtype, typestore=typestore())
                        for name, msgtype in kinds.items()}
         for n, (log_ns, name, payload) in enumerate(messages):
             writer.write(connections[name], log_ns, payload)
@@ -189,16 +189,16 @@ def test_a_bag_without_a_summary_gets_a_progress_bar_by_bytes(tmp_path, monkeypa
 
 def test_copy_all_with_tf_writes_one_tf_tree_and_says_the_input_one_is_left_out(
         tmp_path, capsys):
-    from wbk_ros.bag.output.sink import TYPESTORE
+    from wbk_ros.bag.output.definitions import typestore
     messages = motion(TALOS_MODEL, 100)
-    types = TYPESTORE.types
+    types = typestore().types
     header = types['std_msgs/msg/Header'](types['builtin_interfaces/msg/Time'](1, 0), 'odom')
     theirs = types['geometry_msgs/msg/TransformStamped'](
         header, 'base_link', types['geometry_msgs/msg/Transform'](
             types['geometry_msgs/msg/Vector3'](0.0, 0.0, 0.0),
             types['geometry_msgs/msg/Quaternion'](0.0, 0.0, 0.0, 1.0)))
-    recorded = bytes(TYPESTORE.serialize_cdr(types['tf2_msgs/msg/TFMessage']([theirs]),
-                                             'tf2_msgs/msg/TFMessage'))
+    recorded = bytes(typestore().serialize_cdr(types['tf2_msgs/msg/TFMessage']([theirs]),
+                                               'tf2_msgs/msg/TFMessage'))
     bag = with_extra_topic(tmp_path / 'in', messages, '/tf', 'tf2_msgs/msg/TFMessage', recorded,
                            every=4)
     assert wbk(bag, '-o', tmp_path / 'computed', '--urdf', robot_urdf(TALOS), '--quiet') == 0
@@ -256,7 +256,7 @@ def test_copied_inputs_keep_their_recorded_qos_and_a_custom_type_its_hash(tmp_pa
     from rosbags.rosbag2 import StoragePlugin, Writer
     from rosbags.rosbag2.metadata import Qos, QosDurability, QosHistory, QosLiveliness
     from rosbags.rosbag2.metadata import QosReliability, QosTime
-    from wbk_ros.bag.output.sink import TYPESTORE
+    from wbk_ros.bag.output.definitions import typestore
     never = QosTime(0x7FFFFFFF, 0xFFFFFFFF)
     best_effort = Qos(QosHistory.KEEP_LAST, 10, QosReliability.BEST_EFFORT,
                       QosDurability.VOLATILE, never, never, QosLiveliness.AUTOMATIC, never, False)
@@ -268,9 +268,10 @@ def test_copied_inputs_keep_their_recorded_qos_and_a_custom_type_its_hash(tmp_pa
     plugin = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}[storage]
     with Writer(bag, version=Writer.VERSION_LATEST, storage_plugin=plugin) as writer:
         connections = {
-            '/odom': writer.add_connection('/odom', 'nav_msgs/msg/Odometry', typestore=TYPESTORE),
+            '/odom': writer.add_connection('/odom', 'nav_msgs/msg/Odometry',
+                                           typestore=typestore()),
             '/joint_states': writer.add_connection(
-                '/joint_states', 'sensor_msgs/msg/JointState', typestore=TYPESTORE,
+                '/joint_states', 'sensor_msgs/msg/JointState', typestore=typestore(),
                 offered_qos_profiles=[best_effort]),
             '/robot/battery': writer.add_connection(
                 '/robot/battery', 'my_robot_msgs/msg/Battery', msgdef='float64 voltage\n',

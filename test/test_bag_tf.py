@@ -11,7 +11,7 @@ from support.bag_files import motion, read_bag, write_bag
 from support.robots import robot_urdf, TALOS
 from test_bag import run
 from wbk_ros.bag.output import tf
-from wbk_ros.bag.output.sink import TYPESTORE
+from wbk_ros.bag.output.definitions import typestore
 from wbk_ros.core import RobotModel
 from wbk_ros.wire.tf_template import TransformsTemplate
 import yaml
@@ -44,14 +44,14 @@ def test_tf_composes_to_the_published_link_poses(tmp_path):
     assert run(bag, '-o', tmp_path / 'out', '--tf', '30', '--no-copy-inputs') == 0
     topics = read_bag(tmp_path / 'out')
     assert topics['/robot_description'][0][1] == read_bag(bag)['/robot_description'][0][1]
-    statics = [TYPESTORE.deserialize_cdr(data, TF) for _, data in topics['/tf_static']]
+    statics = [typestore().deserialize_cdr(data, TF) for _, data in topics['/tf_static']]
     assert len(statics) == 1
     ticks = topics['/tf']
     assert len(ticks) == 9, len(ticks)
     poses = dict(topics['/wbk/link_poses'])
     names = yaml.safe_load(deserialize_message(topics['/wbk/link_names'][0][1], String).data)
     for log_ns, data in ticks:
-        message = TYPESTORE.deserialize_cdr(data, TF)
+        message = typestore().deserialize_cdr(data, TF)
         edges = {t.child_frame_id: (t.header.frame_id, se3(t.transform))
                  for t in [*message.transforms, *statics[0].transforms]}
         stamp = message.transforms[0].header.stamp
@@ -69,7 +69,7 @@ def test_tf_static_is_offered_latched_and_tf_can_be_turned_off(tmp_path):
         durability = connections['/tf_static'].ext.offered_qos_profiles[0].durability
         assert durability.name == 'TRANSIENT_LOCAL'
         for connection, _, data in reader.messages(connections=[connections['/tf']]):
-            message = TYPESTORE.deserialize_cdr(data, connection.msgtype)
+            message = typestore().deserialize_cdr(data, connection.msgtype)
             assert message.transforms[0].header.frame_id == 'odom'
             assert message.transforms[0].child_frame_id == 'base_link'
     assert run(bag, '-o', tmp_path / 'off', '--tf', '0') == 0
@@ -85,7 +85,7 @@ def test_the_compiled_joints_match_numpys_and_every_transform_is_stamped(tmp_pat
     compiled, plain = (read_bag(tmp_path / name)['/tf'] for name in ('compiled', 'numpy'))
     assert len(compiled) == len(plain) == 3
     for (log_ns, data), (plain_ns, plain_data) in zip(compiled, plain):
-        got, expected = (TYPESTORE.deserialize_cdr(d, TF) for d in (data, plain_data))
+        got, expected = (typestore().deserialize_cdr(d, TF) for d in (data, plain_data))
         assert log_ns == plain_ns
         for a, b in zip(got.transforms, expected.transforms):
             assert (a.header.stamp.sec, a.header.stamp.nanosec) == (
@@ -104,7 +104,7 @@ def test_the_compiled_joints_match_numpys_and_every_transform_is_stamped(tmp_pat
 def test_a_template_stamps_every_transform_negative_seconds_too():
     template = TransformsTemplate([('odom', 'base_link'), ('base_link', 'torso')])
     template.stamp(-3, 4_000_000_000)
-    message = TYPESTORE.deserialize_cdr(bytes(template.buffer), TF)
+    message = typestore().deserialize_cdr(bytes(template.buffer), TF)
     assert [(t.header.stamp.sec, t.header.stamp.nanosec) for t in message.transforms] == [
         (-3, 4_000_000_000)] * 2
     assert [t.transform.rotation.w for t in message.transforms] == [1.0, 1.0]
@@ -131,11 +131,11 @@ def test_a_base_frame_that_is_not_the_root_gives_one_tree_from_the_world(tmp_pat
     bag = write_bag(tmp_path / 'in', messages, urdf=DEMO_URDF.read_text())
     assert run(bag, '-o', tmp_path / 'out', '-p', 'base_frame:=imu_link', '--tf', '30') == 0
     topics = read_bag(tmp_path / 'out')
-    statics = TYPESTORE.deserialize_cdr(topics['/tf_static'][0][1], TF).transforms
+    statics = typestore().deserialize_cdr(topics['/tf_static'][0][1], TF).transforms
     poses = dict(topics['/wbk/link_poses'])
     names = yaml.safe_load(deserialize_message(topics['/wbk/link_names'][0][1], String).data)
     for log_ns, data in topics['/tf']:
-        transforms = [*TYPESTORE.deserialize_cdr(data, TF).transforms, *statics]
+        transforms = [*typestore().deserialize_cdr(data, TF).transforms, *statics]
         children = [t.child_frame_id for t in transforms]
         assert len(children) == len(set(children)), 'every frame has one parent'
         edges = {t.child_frame_id: (t.header.frame_id, se3(t.transform)) for t in transforms}

@@ -9,7 +9,7 @@ from rclpy.serialization import serialize_message
 from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 from std_msgs.msg import String
 from support.messages import joint_state, odometry
-from wbk_ros.bag.output.sink import TYPESTORE
+from wbk_ros.bag.output.definitions import typestore
 
 START_S = 100.0
 """Log time and stamp of the first joint state [s]."""
@@ -53,7 +53,7 @@ def write_bag(path: Path, messages: list, storage: str = 'mcap', urdf: str = '',
     description = f'{namespace}/robot_description'
     plugin = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}[storage]
     with Writer(path, version=Writer.VERSION_LATEST, storage_plugin=plugin) as writer:
-        connections = {topic: writer.add_connection(topic, kind, typestore=TYPESTORE)
+        connections = {topic: writer.add_connection(topic, kind, typestore=typestore())
                        for topic, kind in types.items()
                        if urdf or topic != description}
         if urdf:

@@ -7,7 +7,7 @@ import struct
 from mcap.writer import CompressionType, Writer
 from rclpy.serialization import serialize_message
 from std_msgs.msg import String
-from wbk_ros.bag.output.sink import TYPESTORE
+from wbk_ros.bag.output.definitions import typestore
 
 TYPES = {'/odom': 'nav_msgs/msg/Odometry', '/joint_states': 'sensor_msgs/msg/JointState',
          '/robot_description': 'std_msgs/msg/String'}
@@ -39,7 +39,7 @@ def write_mcap(path: Path, messages: list, urdf: str = '', by_topic: bool = Fals
         channels = {}
         for topic, kind in TYPES.items():
             schema = writer.register_schema(kind, 'ros2msg',
-                                            TYPESTORE.generate_msgdef(kind)[0].encode())
+                                            typestore().generate_msgdef(kind)[0].encode())
             channels[topic] = writer.register_channel(topic, 'cdr', schema)
         for log_ns, topic, data in messages:
             writer.add_message(channels[topic], log_ns, data, log_ns)

@@ -9,7 +9,7 @@ from rclpy.serialization import serialize_message
 from rosbags.rosbag2 import StoragePlugin, Writer
 from std_msgs.msg import String
 
-from wbk_ros.bag.output.sink import TYPESTORE
+from wbk_ros.bag.output.definitions import typestore
 from wbk_ros.core import RobotModel
 from wbk_ros.demo.messages import DEMO_URDF
 from wbk_ros.demo.motion import DemoMotion, MotionOptions
@@ -32,7 +32,7 @@ def record(path: Path, duration_s: float, rate_hz: float,
     count = int(duration_s * rate_hz)
     with Writer(path, version=Writer.VERSION_LATEST, storage_plugin=StoragePlugin.MCAP) as bag:
         topics = {f'/{topic}': bag.add_connection(f'/{topic}', type_name(kind),
-                                                  typestore=TYPESTORE)
+                                                  typestore=typestore())
                   for topic, kind in (('robot_description', String), *motion.topics)}
         bag.write(topics['/robot_description'], START_NS, serialize_message(String(data=urdf)))
         for i in range(count):

@@ -2,13 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """The bag tool's Sink: each output a connection of a rosbags writer, written at log time."""
 
-
-from rosbags.typesys import get_typestore, Stores
-
 from wbk_ros.pipeline.encode.outputs import Output, Sender
 
-TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
-"""Message definitions written with each connection, so the bag opens anywhere."""
 UNKNOWN_HASH = 'RIHS01_' + '0' * 64
 """The type hash of a copied message type rosbags' typestore does not know."""
 BATCH = 4096

@@ -19,11 +19,12 @@ import shutil
 import signal
 import struct
 
-from rosbags.typesys import get_types_from_msg, get_typestore, Stores, TypesysError
+from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 
+from wbk_ros.bag.output import definitions
 from wbk_ros.bag.output.mcap_storage import BagWriter
 from wbk_ros.bag.output.paths import OUTPUT_MARK, OUTPUT_MARK_VALUE
-from wbk_ros.bag.output.sink import TYPESTORE, UNKNOWN_HASH
+from wbk_ros.bag.output.sink import UNKNOWN_HASH
 
 
 def add_connection(writer: BagWriter, topic: str, msgtype: str, definition: str, qos: tuple,
@@ -34,13 +35,13 @@ def add_connection(writer: BagWriter, topic: str, msgtype: str, definition: str,
     A type the typestore lacks (a robot's own message) keeps the input's `type_hash`, else the
     hash its definition gives, so that readers that check it (rosbags' AnyReader) open the bag.
     """
-    try:
-        return writer.add_connection(topic, msgtype, typestore=TYPESTORE,
+    known = definitions.definition(msgtype)
+    if known is not None:
+        return writer.add_connection(topic, msgtype, msgdef=known[0], rihs01=known[1],
                                      offered_qos_profiles=qos)
-    except TypesysError:
-        return writer.add_connection(topic, msgtype, msgdef=definition,
-                                     rihs01=type_hash or definition_hash(msgtype, definition),
-                                     offered_qos_profiles=qos)
+    return writer.add_connection(topic, msgtype, msgdef=definition,
+                                 rihs01=type_hash or definition_hash(msgtype, definition),
+                                 offered_qos_profiles=qos)
 
 
 def definition_hash(msgtype: str, definition: str) -> str:
